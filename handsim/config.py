@@ -1,0 +1,106 @@
+"""Frozen-dataclass configuration built from TOML tables, with strict validation.
+
+A field declares its allowed values in its metadata (``bounded(lo, hi)`` or ``one_of(...)``);
+:func:`build` turns a mapping into the dataclass, rejecting unknown keys and out-of-range values
+with a message naming the file, the key and the allowed range.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import types
+import typing
+from collections.abc import Mapping
+from typing import Any
+
+from handsim.errors import ScenarioError
+
+
+def bounded(lo: float, hi: float, **kw: Any) -> dict[str, Any]:
+    """Field metadata: numeric value (or every element of a tuple) within [lo, hi]."""
+    return {"range": (lo, hi), **kw}
+
+
+def one_of(*choices: str) -> dict[str, Any]:
+    """Field metadata: a string from a fixed set."""
+    return {"choices": tuple(choices)}
+
+
+def build(
+    cls: type, data: Mapping[str, Any], where: str, prefix: str = "", **given: Any
+) -> Any:
+    """Build dataclass ``cls`` from ``data``; ``where`` (a file name) and ``prefix`` label errors.
+
+    ``given`` supplies fields already converted by the caller (such as a resolved reference).
+    """
+    if not isinstance(data, Mapping):
+        raise ScenarioError(f"{where}: '{prefix.rstrip('.') or 'root'}' must be a table")
+    known = {f.name: f for f in dataclasses.fields(cls) if f.init}
+    unknown = sorted(set(data) - set(known))
+    if unknown:
+        raise ScenarioError(
+            f"{where}: unknown key '{prefix}{unknown[0]}'; allowed keys: {', '.join(sorted(known))}"
+        )
+    hints = typing.get_type_hints(cls)
+    kwargs = dict(given)
+    for name, f in known.items():
+        if name in given:
+            continue
+        if name not in data:
+            no_default = f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+            if no_default:
+                raise ScenarioError(f"{where}: missing required key '{prefix}{name}'")
+            continue
+        kwargs[name] = _convert(hints[name], data[name], f.metadata, where, prefix + name)
+    return cls(**kwargs)
+
+
+def _convert(tp: Any, value: Any, meta: Mapping[str, Any], where: str, key: str) -> Any:
+    origin = typing.get_origin(tp)
+    if dataclasses.is_dataclass(tp):
+        return build(tp, value, where, key + ".")
+    if origin in (typing.Union, types.UnionType):
+        options = [a for a in typing.get_args(tp) if a is not type(None)]
+        if value is None or (isinstance(value, str) and value == "none"):
+            return None
+        return _convert(options[0], value, meta, where, key)
+    if origin is tuple:
+        args = typing.get_args(tp)
+        if not isinstance(value, list | tuple):
+            raise ScenarioError(f"{where}: '{key}' must be a list, got {value!r}")
+        n = len(args) if args[-1] is not Ellipsis else len(value)
+        if len(value) != n:
+            raise ScenarioError(f"{where}: '{key}' must have {n} elements, got {len(value)}")
+        elem = args[0] if args[-1] is Ellipsis else None
+        return tuple(
+            _convert(elem or args[i], v, meta, where, f"{key}[{i}]") for i, v in enumerate(value)
+        )
+    return _scalar(tp, value, meta, where, key)
+
+
+def _scalar(tp: Any, value: Any, meta: Mapping[str, Any], where: str, key: str) -> Any:
+    if tp is bool:
+        if not isinstance(value, bool):
+            raise ScenarioError(f"{where}: '{key}' must be true or false, got {value!r}")
+        return value
+    if tp in (int, float):
+        ok = isinstance(value, int | float) and not isinstance(value, bool)
+        if not ok or (tp is int and not float(value).is_integer()) or not math.isfinite(value):
+            raise ScenarioError(f"{where}: '{key}' must be a{'n integer' if tp is int else ' number'}"
+                                f", got {value!r}")
+        value = tp(value)
+        lo, hi = meta.get("range", (-math.inf, math.inf))
+        if not lo <= value <= hi:
+            raise ScenarioError(f"{where}: '{key}' must be in [{lo}, {hi}], got {value}")
+        return value
+    if tp is str:
+        if not isinstance(value, str):
+            raise ScenarioError(f"{where}: '{key}' must be a string, got {value!r}")
+        choices = meta.get("choices")
+        if choices and value not in choices:
+            raise ScenarioError(
+                f"{where}: '{key}' must be one of {', '.join(choices)}; got {value!r}"
+            )
+        return value
+    raise TypeError(f"unsupported config type {tp!r} for {key}")  # a programming error

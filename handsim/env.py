@@ -1,0 +1,192 @@
+"""The Gymnasium environment: a webcam clip of a hand passing a face, with exact ground truth."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import cv2
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from handsim import truth as gt
+from handsim.camera import FRAME_H, FRAME_W
+from handsim.errors import HandsimError
+from handsim.render import Renderer
+from handsim.scenario import Scenario, load_scenario
+from handsim.scene import Scene
+
+DEFAULT_SCENARIO = "quick/001"
+
+
+class HandTrackingEnv(gym.Env):
+    """
+    ## Description
+    Each episode is one simulated 640x480 webcam clip of a seated user moving an articulated,
+    skin-coloured right hand (pymunk physics) past their own textured face, over a bare or
+    sleeved forearm, among office clutter, under drifting light, with sensor noise and motion
+    blur: the hard cases of Chen et al. 2014 (HTFOA), Table 1. The agent is a hand tracker: it
+    sees each frame and answers with its estimate of the hand centroid.
+
+    ## Observation Space
+    `Box(0, 255, (480, 640, 3), uint8)`: the RGB frame.
+
+    ## Action Space
+    `Box([0, 0], [640, 480], (2,), float32)`: the tracker's estimate (x, y) [px] of the hand
+    centroid in the observation it was last given. An action outside the space raises
+    `ValueError`.
+
+    ## Rewards
+    1.0 if the action lies on a hand pixel of that observation (wrist and arm are not hand),
+    else 0.0: the paper's criterion of a tracker being on target.
+
+    ## Starting State
+    The first frame of the scenario: the hand held still beside the face, fully visible.
+
+    ## Episode End
+    `terminated` at the scenario's last frame (`scenario.frames - 1`); never truncated.
+
+    ## Info
+    Every `reset` and `step` returns, for the observation returned with it:
+    - `frame` (int): frame index, 0 at reset.
+    - `hand_centroid` (float64 (2,), px): centroid (x, y) of the visible hand pixels; NaN if none.
+    - `hand_bbox` (int64 (4,), px): (x, y, w, h) of the visible hand pixels; zeros if none.
+    - `hand_visible_fraction` (float): visible hand pixels over all hand pixels (the hand may
+      leave the frame).
+    - `over_face` (bool): at least 10 % of the visible hand covers face or neck skin.
+    - `posture` (str): the posture the hand is driven toward (open, spread, relaxed, fist,
+      point, pinch, thumb_up).
+    - `hand_velocity` (float64 (2,), px/frame): change of `hand_centroid` since the last frame.
+    - `on_hand` (bool): whether the action just scored was on the hand (False at reset).
+    - `scenario` (str) and `type` (str): the scenario's name and its Table 1 type id.
+    `env.unwrapped.ground_truth()` returns the current frame's hand mask ((480, 640) bool) and
+    label image ((480, 640) uint8: 0 background, 1 hand, 2 arm skin, 3 face and neck skin,
+    4 other skin, 5 clothing, hair and objects). All arrays are fresh copies.
+
+    ## Arguments
+    - `scenario`: a shipped name (`quick/001`, `table1/011-3`, `extra/low_light`), a path to a
+      TOML file, or a :class:`handsim.scenario.Scenario`. Default `quick/001`.
+    - `render_mode`: `None` or `"rgb_array"` (the frame with the ground truth and the last
+      action drawn over it).
+
+    ## Version History
+    - v0: initial version.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
+
+    def __init__(self, scenario: str | Scenario = DEFAULT_SCENARIO,
+                 render_mode: str | None = None) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise HandsimError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        self.scenario = load_scenario(scenario)
+        self.render_mode = render_mode
+        self.metadata = {**self.metadata, "render_fps": self.scenario.camera.fps}
+        self.observation_space = spaces.Box(0, 255, (FRAME_H, FRAME_W, 3), np.uint8)
+        self.action_space = spaces.Box(np.array([0, 0], np.float32),
+                                       np.array([FRAME_W, FRAME_H], np.float32), dtype=np.float32)
+        self._scene: Scene | None = None
+        self._renderer: Renderer | None = None
+
+    # -- Gymnasium API --------------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        self._scene = Scene(self.scenario, self.np_random)
+        self._renderer = Renderer(self._scene, self.np_random)
+        self._truth = None
+        self._last_action: np.ndarray | None = None
+        obs = self._observe()
+        return obs, self._info(on_hand=False, velocity=np.zeros(2))
+
+    def step(self, action):
+        if self._scene is None:
+            raise HandsimError("call reset() before step()")
+        point = self._check_action(action)
+        hit = gt.on_hand(self._truth, point)
+        self._last_action = point
+        if self._scene.frame >= self._scene.last_frame:
+            raise HandsimError(f"the episode ended at frame {self._scene.last_frame}; "
+                               "call reset() to start again")
+        before = np.array(self._truth.centroid)
+        self._scene.advance()
+        obs = self._observe()
+        after = np.array(self._truth.centroid)
+        velocity = after - before if np.all(np.isfinite([*before, *after])) else np.zeros(2)
+        terminated = self._scene.frame >= self._scene.last_frame
+        return obs, float(hit), terminated, False, self._info(on_hand=hit, velocity=velocity)
+
+    def render(self):
+        if self.render_mode != "rgb_array" or self._scene is None:
+            return None
+        img = self._frame.copy()
+        t = self._truth
+        mask = gt.full_mask(t, img.shape[:2]).astype(np.uint8)
+        contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+        cv2.drawContours(img, contours, -1, (0, 255, 0), 1, cv2.LINE_AA)
+        if t.visible_fraction > 0:
+            x, y, w, h = t.bbox
+            cv2.rectangle(img, (x, y), (x + w, y + h), (0, 255, 0), 1)
+            cv2.drawMarker(img, tuple(int(round(v)) for v in t.centroid), (0, 255, 0),
+                           cv2.MARKER_CROSS, 14, 2)
+        if self._last_action is not None:
+            cv2.circle(img, tuple(int(round(v)) for v in self._last_action), 6, (255, 40, 40), 2,
+                       cv2.LINE_AA)
+        cv2.putText(img, f"{self.scenario.name} #{self._scene.frame} {self._scene.posture}",
+                    (8, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 0), 1, cv2.LINE_AA)
+        return img
+
+    # -- ground truth ---------------------------------------------------------------------------
+    def ground_truth(self) -> tuple[np.ndarray, np.ndarray]:
+        """(hand mask (H, W) bool, label image (H, W) uint8) of the current frame, fresh copies."""
+        if self._scene is None:
+            raise HandsimError("call reset() before ground_truth()")
+        return (gt.full_mask(self._truth, self._frame.shape[:2]),
+                self._renderer.label_image(self._layer))
+
+    # -- internals ------------------------------------------------------------------------------
+    def _observe(self) -> np.ndarray:
+        scene = self._scene
+        velocity = self._wrist_velocity_px()
+        exposure = self.scenario.camera.exposure
+        frame, layer = self._renderer.render(self.np_random, tuple(velocity * exposure))
+        self._frame, self._layer = frame, layer
+        behind = self._renderer.background_label(layer.head_offset)
+        self._truth = gt.hand_truth(layer, behind, frame.shape[:2])
+        del scene
+        return frame.copy()
+
+    def _wrist_velocity_px(self) -> np.ndarray:
+        """Image velocity of the hand over the last frame [px/frame], for motion blur."""
+        scene = self._scene
+        rig = scene.rig
+        v = np.array(rig.palm.velocity) / scene.fps  # [m/frame] in the hand plane
+        return np.array([v[0], -v[1]]) * scene.layout.hand_scale
+
+    def _check_action(self, action) -> np.ndarray:
+        try:
+            point = np.asarray(action, dtype=np.float64).reshape(-1)
+        except (TypeError, ValueError):
+            point = np.array([math.nan])
+        if point.shape != (2,) or not np.all(np.isfinite(point)) or \
+                not (0 <= point[0] <= FRAME_W and 0 <= point[1] <= FRAME_H):
+            raise HandsimError(
+                f"action must be a point (x, y) with 0 <= x <= {FRAME_W} and 0 <= y <= {FRAME_H}"
+                f" (the hand centroid estimate in pixels); got {action!r}"
+            )
+        return point
+
+    def _info(self, *, on_hand: bool, velocity: np.ndarray) -> dict[str, Any]:
+        t = self._truth
+        return {
+            "frame": int(self._scene.frame),
+            "hand_centroid": np.array(t.centroid, dtype=np.float64),
+            "hand_bbox": np.array(t.bbox, dtype=np.int64),
+            "hand_visible_fraction": float(t.visible_fraction),
+            "over_face": bool(t.over_face),
+            "posture": self._scene.posture,
+            "hand_velocity": np.asarray(velocity, dtype=np.float64).copy(),
+            "on_hand": bool(on_hand),
+            "scenario": self.scenario.name,
+            "type": self.scenario.type,
+        }

@@ -1,0 +1,44 @@
+"""Hand postures as joint-angle targets for the rig's damped rotary springs.
+
+Angles in degrees. Fingers (index, middle, ring, little) have an in-plane abduction (+ toward the
+little-finger side) and three flexions (MCP, PIP, DIP; + curls the finger toward the camera,
+i.e. toward the palm, which faces the camera). The thumb moves in the image plane: CMC, MCP and
+IP angles, + across the palm. Values follow the usual ranges of motion (MCP 0-90, PIP 0-110,
+DIP 0-80 deg) and photographs of each posture seen palm-on.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Posture:
+    """Joint targets [deg] for one posture."""
+
+    abduction: tuple[float, float, float, float]
+    flexion: tuple[tuple[float, float, float], ...]  # 4 fingers x (MCP, PIP, DIP)
+    thumb: tuple[float, float, float]  # CMC, MCP, IP
+
+    def vector(self) -> np.ndarray:
+        """All targets as one (19,) array in radians, in the rig's joint order."""
+        flat = [*self.abduction, *np.ravel(self.flexion), *self.thumb]
+        return np.radians(np.asarray(flat, dtype=np.float64))
+
+
+_CURLED = (85.0, 100.0, 65.0)
+_STRAIGHT = (4.0, 6.0, 4.0)
+
+POSTURES: dict[str, Posture] = {
+    "open": Posture((-4, 0, 4, 9), (_STRAIGHT,) * 4, (8, 4, 4)),
+    "spread": Posture((-13, -2, 9, 20), ((0, 2, 2),) * 4, (-12, 0, 0)),
+    "relaxed": Posture((-3, 0, 3, 7), ((18, 32, 18), (20, 35, 20), (24, 38, 22), (28, 42, 25)),
+                       (14, 12, 10)),
+    "fist": Posture((0, 0, 1, 3), (_CURLED,) * 4, (48, 35, 30)),
+    "point": Posture((-2, 0, 1, 3), (_STRAIGHT, _CURLED, _CURLED, _CURLED), (42, 30, 25)),
+    "pinch": Posture((-2, 0, 4, 9), ((40, 55, 35), (12, 15, 8), (10, 12, 6), (10, 12, 6)),
+                     (38, 22, 15)),
+    "thumb_up": Posture((0, 0, 1, 3), (_CURLED,) * 4, (28, -5, -8)),
+}

@@ -1,0 +1,357 @@
+"""Frames: the static layers composed once, the moving arm and hand drawn every frame.
+
+Layers, back to front: background (office or photo, a second person, a skin-coloured object),
+torso, head (a sprite that sways), arm, hand. Per frame the base with the head at its offset is
+copied, the arm and hand are drawn into a premultiplied RGBA canvas covering just them (capsule
+phalanges and a rounded palm, anti-aliased), shaded as a lit height field, textured with skin
+detail that moves with the palm, smeared along the hand's image velocity during the exposure,
+composited, then the frame is mapped through the light's colour and gain and gets sensor noise.
+A hard label canvas drawn with the same primitives is the ground truth of the moving layers.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from handsim import background, person, sensor, skin, textures
+from handsim.person import ARM_SKIN, CLOTHING, FACE_SKIN, HAND, OTHER_SKIN, Sprite
+from handsim.rig import (FINGER_WIDTHS, FOREARM_WIDTHS, PALM_LEN, PALM_WIDTH, THUMB_WIDTH,
+                         HandPose)
+from handsim.scene import Scene
+from handsim.scenario import Person
+from handsim.shading import shade8
+
+SHIFT = person.SHIFT
+SKIN_TILE = 1024  # [px] side of the skin-detail tile
+#: Palm creases (heart, head, life lines) in palm-local fractions (along, toward the thumb).
+PALM_LINES = (
+    ((0.78, -0.48), (0.8, -0.2), (0.76, 0.1), (0.82, 0.3)),
+    ((0.6, 0.42), (0.64, 0.1), (0.6, -0.2), (0.55, -0.4)),
+    ((0.62, 0.44), (0.45, 0.3), (0.25, 0.22), (0.08, 0.2)),
+)
+#: Shading: blur of the height field as a fraction of finger width, and light contrast.
+HEIGHT_SIGMA = 0.45
+#: A distal phalanx flexed past this angle [rad] shows its nail to a palm-on camera.
+NAIL_FLEXION = 1.7
+#: The shading map is computed at 1/SHADING_SCALE resolution (it is smooth).
+SHADING_SCALE = 4
+#: Smears at least this long [px] are computed at half resolution.
+BLUR_HALF_RES_PX = 6.0
+#: A second person in the background stands this far from the camera [m].
+SECOND_PERSON_DEPTH_M = 2.4
+#: The skin-coloured object: colours (sRGB) and size [m] at the user's depth.
+OBJECTS = {"wood": (196, 146, 98), "cardboard": (190, 150, 105)}
+OBJECT_SIZE_M = (0.16, 0.2)
+#: Upper-arm width [m] as seen (a 0.09-0.10 m arm, partly hidden by the torso).
+UPPER_ARM_WIDTH_M = 0.075
+
+
+@dataclass(frozen=True)
+class LayerTruth:
+    """The moving layer's hard labels in an unclipped box at ``origin`` (x, y) in the frame."""
+
+    origin: tuple[int, int]
+    label: np.ndarray  # (h, w) uint8: HAND, ARM_SKIN or CLOTHING, 0 elsewhere
+    head_offset: tuple[int, int]
+
+
+class Renderer:
+    """Draws the frames of one episode of a :class:`~handsim.scene.Scene`."""
+
+    def __init__(self, scene: Scene, rng: np.random.Generator) -> None:
+        sc = scene.scenario
+        self.scene = scene
+        self.height, self.width = scene.camera.height, scene.camera.width
+        self.tone = skin.draw_tone(sc.person.skin_rgb, rng)
+        light = scene.light_direction()
+        self.light = light
+        self.shading = sc.lighting.shading
+        self.base, self.base_label = self._static_layers(rng)
+        self.head = person.draw_head(sc.person, self.tone, scene.layout.body_scale, light, rng)
+        self.head_at = tuple(int(round(v)) for v in scene.layout.face_px)
+        self._head_cache: dict[tuple[int, int], tuple] = {}
+        self.skin_tex = textures.skin_detail(SKIN_TILE, rng, colour=False)
+        self.noise = sensor.NoiseTile(sc.camera.noise_sigma / math.sqrt(max(sc.lighting.gain,
+                                                                              0.1)),
+                                      self.height, self.width, rng)
+        self.colours = {name: tuple(float(v) for v in skin.region(self.tone, name)) + (255.0,)
+                        for name in ("palm", "back", "forearm", "crease", "nail")}
+        sleeve = np.asarray(sc.person.shirt_rgb, np.float64) * 0.92
+        self.colours["sleeve"] = (*map(float, sleeve), 255.0)
+        self.sleeves = sc.sleeves
+
+    # -- static layers ----------------------------------------------------------------------
+    def _static_layers(self, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+        sc, lay = self.scene.scenario, self.scene.layout
+        h, w = self.height, self.width
+        bg = sc.scene.background
+        rgb = (background.office(h, w, sc.scene.clutter, rng) if bg == "office"
+               else background.photo(bg.split(":", 1)[1], h, w))
+        label = np.zeros((h, w), np.uint8)
+        if sc.scene.second_person:
+            self._second_person(rgb, label, rng)
+        if sc.scene.skin_object != "none":
+            self._skin_object(rgb, label, sc.scene.skin_object, rng)
+        person.draw_torso(rgb, label, sc.person, self.tone, lay.face_px, lay.body_scale,
+                          sc.sleeves, self.scene.light_direction(), rng)
+        return rgb, label
+
+    def _second_person(self, rgb, label, rng) -> None:
+        """A colleague further back, beside the user (the paper's Figure 2)."""
+        cam, lay = self.scene.camera, self.scene.layout
+        other = Person(name="colleague", sex="male", skin_rgb=(188, 138, 112),
+                       hair_rgb=(30, 25, 22), shirt_rgb=tuple(int(v) for v in
+                                                               rng.integers(40, 200, 3)))
+        s = cam.scale(SECOND_PERSON_DEPTH_M)
+        side = 1 if lay.face_px[0] < self.width / 2 else -1
+        face = (lay.face_px[0] + side * rng.uniform(0.3, 0.36) * self.width,
+                lay.face_px[1] + rng.uniform(-10, 20))
+        tone = skin.draw_tone(other.skin_rgb, rng)
+        person.draw_torso(rgb, label, other, tone, face, s, "short", self.scene.light_direction(),
+                          rng, skin_value=OTHER_SKIN, arm_value=OTHER_SKIN)
+        head = person.draw_head(other, tone, s, self.scene.light_direction(), rng,
+                                skin_value=OTHER_SKIN)
+        person.paste_sprite(rgb, label, head, tuple(int(v) for v in face))
+
+    def _skin_object(self, rgb, label, kind, rng) -> None:
+        """A wood board or cardboard box on the far side of the face, at about hand height."""
+        lay = self.scene.layout
+        s = lay.body_scale
+        w, h = (int(v * s) for v in OBJECT_SIZE_M)
+        side = 1 if rng.random() < 0.5 else -1
+        x0 = int(lay.face_px[0] + side * rng.uniform(0.2, 0.26) * s - w / 2)
+        y0 = int(lay.face_px[1] + rng.uniform(0.0, 0.1) * s)
+        x0, y0 = np.clip(x0, 0, self.width - w), np.clip(y0, 0, self.height - h)
+        patch = np.empty((h, w, 3), np.uint8)
+        patch[...] = OBJECTS[kind]
+        tex = textures.wood(h, w, rng) if kind == "wood" else textures.fabric(h, w, rng, 0.06)
+        textures.apply(patch, tex)
+        cv2.rectangle(patch, (0, 0), (w - 1, h - 1), tuple(int(v * 0.7) for v in OBJECTS[kind]),
+                      2)
+        rgb[y0:y0 + h, x0:x0 + w] = patch
+        label[y0:y0 + h, x0:x0 + w] = CLOTHING
+
+    def _head_roi(self, offset: tuple[int, int]):
+        """Base with the head at ``offset``, for the head's box: (slice, rgb, label), cached."""
+        if offset not in self._head_cache:
+            hh, hw = self.head.label.shape
+            x0 = self.head_at[0] + offset[0] - self.head.origin[0]
+            y0 = self.head_at[1] + offset[1] - self.head.origin[1]
+            X0, Y0 = max(x0, 0), max(y0, 0)
+            X1, Y1 = min(x0 + hw, self.width), min(y0 + hh, self.height)
+            sl = np.s_[Y0:Y1, X0:X1]
+            rgb, lab = self.base[sl].copy(), self.base_label[sl].copy()
+            person.paste_sprite(rgb, lab, self.head, (self.head_at[0] + offset[0] - X0,
+                                                      self.head_at[1] + offset[1] - Y0))
+            self._head_cache[offset] = (sl, rgb, lab)
+        return self._head_cache[offset]
+
+    # -- per frame --------------------------------------------------------------------------
+    def render(self, rng: np.random.Generator, blur_px: tuple[float, float]
+               ) -> tuple[np.ndarray, LayerTruth]:
+        """The current frame of the scene (RGB uint8) and its moving layer's labels."""
+        sc = self.scene
+        offset = sc.head_offset_px()
+        sl, head_rgb, _ = self._head_roi(offset)
+        frame = self.base.copy()
+        frame[sl] = head_rgb
+        truth = self._draw_arm(frame, sc.pose, blur_px, offset)
+        m = np.diag(sc.lighting.gains(min(sc.frame, sc.last_frame))).astype(np.float32)
+        cv2.transform(frame, m, dst=frame)
+        self.noise.apply(frame, rng)
+        q = sc.scenario.camera.jpeg_quality
+        return (sensor.jpeg(frame, q) if q else frame), truth
+
+    def background_label(self, head_offset: tuple[int, int]) -> np.ndarray:
+        """(H, W) uint8 labels of the static layers with the head at ``head_offset``."""
+        sl, _, head_label = self._head_roi(head_offset)
+        label = self.base_label.copy()
+        label[sl] = head_label
+        return label
+
+    def label_image(self, truth: LayerTruth) -> np.ndarray:
+        """(H, W) uint8 labels of the whole frame (see :mod:`handsim.truth`)."""
+        label = self.background_label(truth.head_offset)
+        ox, oy = truth.origin
+        h, w = truth.label.shape
+        X0, Y0 = max(ox, 0), max(oy, 0)
+        X1, Y1 = min(ox + w, self.width), min(oy + h, self.height)
+        if X1 > X0 and Y1 > Y0:
+            src = truth.label[Y0 - oy:Y1 - oy, X0 - ox:X1 - ox]
+            np.copyto(label[Y0:Y1, X0:X1], src, where=src > 0)
+        return label
+
+    def _draw_arm(self, frame: np.ndarray, pose: HandPose, blur_px, head_offset) -> LayerTruth:
+        cam, lay = self.scene.camera, self.scene.layout
+        d = lay.hand_depth_m
+        s = lay.hand_scale
+        L = self.scene.scenario.person.hand_length_m
+        px = {k: cam.project(getattr(pose, k), d) for k in
+              ("shoulder", "elbow", "wrist", "palm", "fingers", "thumb")}
+        margin = int(0.06 * s + abs(blur_px[0]) + abs(blur_px[1])) + 4
+        allpts = np.vstack([px["shoulder"][None], px["elbow"][None], px["palm"],
+                            px["fingers"].reshape(-1, 2), px["thumb"]])
+        x0, y0 = np.floor(allpts.min(0)).astype(int) - margin
+        x1, y1 = np.ceil(allpts.max(0)).astype(int) + margin
+        origin = np.array([x0, y0], float)
+        rgba = np.zeros((y1 - y0, x1 - x0, 4), np.uint8)
+        label = np.zeros((y1 - y0, x1 - x0), np.uint8)
+        c = self.colours
+
+        def cap(a, b, width, colour, value):
+            p, q = tuple(_fix(a - origin)), tuple(_fix(b - origin))
+            t = max(1, int(round(width)))
+            cv2.line(rgba, p, q, colour, t, cv2.LINE_AA, SHIFT)
+            cv2.line(label, p, q, value, t, cv2.LINE_8, SHIFT)
+
+        # Arm: the upper arm from the shoulder, then the forearm, tapered to the wrist.
+        arm_w = UPPER_ARM_WIDTH_M * s
+        sh, el, wr = px["shoulder"], px["elbow"], px["wrist"]
+        if self.sleeves == "short":
+            cut = sh + 0.5 * (el - sh)
+            cap(cut, el, arm_w, c["forearm"], ARM_SKIN)
+            self._forearm(rgba, label, el, wr, origin, L * s, c["forearm"], ARM_SKIN)
+            cap(sh, cut, arm_w * 1.15, c["sleeve"], CLOTHING)
+        else:
+            cap(sh, el, arm_w * 1.15, c["sleeve"], CLOTHING)
+            self._forearm(rgba, label, el, wr, origin, L * s * 1.12, c["sleeve"], CLOTHING)
+        # Hand: palm, fingers, thumb (in front of the palm when it crosses it).
+        palm = _fix(px["palm"] - origin)
+        cv2.fillPoly(rgba, [palm], c["palm"], cv2.LINE_AA, SHIFT)
+        cv2.fillPoly(label, [palm], HAND, cv2.LINE_8, SHIFT)
+        for f in range(4):
+            pts = px["fingers"][f]
+            for p in range(3):
+                width = FINGER_WIDTHS[f] * L * s * (1 - 0.08 * p)
+                back = pose.finger_flexion[f, p] > math.pi / 2
+                cap(pts[p], pts[p + 1], width, c["back"] if back else c["palm"], HAND)
+        th = px["thumb"]
+        for p in range(3):
+            cap(th[p], th[p + 1], THUMB_WIDTH * L * s * (1 - 0.08 * p), c["palm"], HAND)
+        alpha = cv2.extractChannel(rgba, 3)
+        rgb = cv2.cvtColor(rgba, cv2.COLOR_RGBA2RGB)
+        self._details(rgb, pose, px, origin, L * s)
+        light = shade8(alpha, self.light, HEIGHT_SIGMA * FINGER_WIDTHS[1] * L * s, self.shading,
+                       scale=SHADING_SCALE)
+        cv2.multiply(light, self._texture(pose, origin, alpha.shape), dst=light, scale=1 / 128)
+        cv2.multiply(rgb, cv2.cvtColor(light, cv2.COLOR_GRAY2RGB), dst=rgb, scale=1 / 128)
+        if abs(blur_px[0]) + abs(blur_px[1]) >= 1.5:
+            rgb, alpha = _motion_blur(rgb, alpha, *blur_px)
+        _composite_clipped(frame, rgb, alpha, (x0, y0))
+        return LayerTruth((int(x0), int(y0)), label, head_offset)
+
+    def _forearm(self, rgba, label, elbow, wrist, origin, Ls, colour, value) -> None:
+        d = wrist - elbow
+        n = np.array([-d[1], d[0]]) / max(float(np.hypot(*d)), 1e-6)
+        we, ww = FOREARM_WIDTHS[1] * Ls / 2, FOREARM_WIDTHS[0] * Ls / 2
+        quad = np.array([elbow + n * we, wrist + n * ww, wrist - n * ww, elbow - n * we])
+        p = _fix(quad - origin)
+        cv2.fillConvexPoly(rgba, p, colour, cv2.LINE_AA, SHIFT)
+        cv2.fillConvexPoly(label, p, value, cv2.LINE_8, SHIFT)
+        for centre, r in ((elbow, we), (wrist, ww)):
+            q = tuple(_fix(centre - origin))
+            cv2.circle(rgba, q, int(r * 16), colour, -1, cv2.LINE_AA, SHIFT)
+            cv2.circle(label, q, int(r * 16), value, -1, cv2.LINE_8, SHIFT)
+
+    def _details(self, rgb, pose: HandPose, px, origin, Ls) -> None:
+        """Creases at the finger joints and on the palm, and nails where they face the camera."""
+        crease, nail = self.colours["crease"], self.colours["nail"]
+        L = self.scene.scenario.person.hand_length_m
+        axis = np.array([math.cos(pose.palm_angle), math.sin(pose.palm_angle)])
+        across = np.array([-axis[1], axis[0]])
+        local = np.asarray(PALM_LINES)  # (3, 4, 2): along, toward the thumb
+        world = (pose.wrist + local[..., :1] * PALM_LEN * L * axis
+                 - local[..., 1:] * PALM_WIDTH * L * across)
+        lines = list(_fix(self.scene.camera.project(world, self.scene.layout.hand_depth_m)
+                          - origin))
+        # PIP and DIP creases: short strokes across each finger at its middle two joints.
+        f = px["fingers"]  # (4, 4, 2)
+        seg = f[:, 2:4] - f[:, 0:2]
+        normal = np.stack([-seg[..., 1], seg[..., 0]], -1)
+        normal /= np.maximum(np.hypot(normal[..., 0], normal[..., 1]), 1e-6)[..., None]
+        half = (0.32 * FINGER_WIDTHS * Ls)[:, None, None]
+        joints = f[:, 1:3]
+        strokes = np.stack([joints + normal * half, joints - normal * half], 2).reshape(-1, 2, 2)
+        lines += list(_fix(strokes - origin))
+        cv2.polylines(rgb, lines, False, crease, max(1, int(round(0.012 * Ls))), cv2.LINE_AA,
+                      SHIFT)
+        for i in np.flatnonzero(pose.finger_flexion[:, 2] > NAIL_FLEXION):
+            centre = f[i, 2] + 0.6 * (f[i, 3] - f[i, 2])
+            cv2.circle(rgb, tuple(_fix(centre - origin)), int(0.3 * FINGER_WIDTHS[i] * Ls * 16),
+                       nail, -1, cv2.LINE_AA, SHIFT)
+        th = px["thumb"]
+        tip_dir = th[3] - th[2]
+        norm = max(float(np.hypot(*tip_dir)), 1e-6)
+        side = np.array([tip_dir[1], -tip_dir[0]]) / norm
+        centre = th[2] + 0.62 * tip_dir + side * 0.22 * THUMB_WIDTH * Ls
+        axes = (int(0.2 * THUMB_WIDTH * Ls * 16), int(0.33 * norm * 16))
+        angle = math.degrees(math.atan2(tip_dir[1], tip_dir[0])) - 90
+        cv2.ellipse(rgb, tuple(_fix(centre - origin)), axes, angle, 0, 360, nail, -1,
+                    cv2.LINE_AA, SHIFT)
+
+    def _texture(self, pose: HandPose, origin, shape: tuple[int, int]) -> np.ndarray:
+        """Skin detail that moves with the hand: a crop of the tile anchored at the wrist.
+
+        Translation only, at whole pixels: warping the tile by the palm's rotation costs more
+        than the rest of the hand, and the detail is fine noise whose rotation is invisible.
+        """
+        wrist = self.scene.camera.project(pose.wrist, self.scene.layout.hand_depth_m) - origin
+        h, w = shape
+        tile = self.skin_tex
+        x0 = int(np.clip(round(SKIN_TILE / 2 - wrist[0]), 0, max(tile.shape[1] - w, 0)))
+        y0 = int(np.clip(round(SKIN_TILE / 2 - wrist[1]), 0, max(tile.shape[0] - h, 0)))
+        crop = tile[y0:y0 + h, x0:x0 + w]
+        if crop.shape[:2] != (h, w):  # a layer larger than the tile: repeat the tile
+            crop = np.pad(crop, ((0, h - crop.shape[0]), (0, w - crop.shape[1])), mode="wrap")
+        return np.ascontiguousarray(crop)
+
+
+def _fix(points: np.ndarray) -> np.ndarray:
+    """Float pixel coordinates to cv2's fixed point with ``SHIFT`` fractional bits."""
+    return np.round(np.asarray(points) * (1 << SHIFT)).astype(np.int32)
+
+
+def _motion_blur(rgb: np.ndarray, alpha: np.ndarray, dx: float, dy: float
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """Smear premultiplied colour and alpha along (dx, dy): rotate, box-blur, rotate back.
+
+    Long smears are computed at half resolution: they erase the detail that would be lost.
+    """
+    rgba = cv2.merge([rgb, alpha])
+    full = rgba.shape[:2]
+    length = math.hypot(dx, dy)
+    half = length >= BLUR_HALF_RES_PX
+    if half:
+        rgba = cv2.resize(rgba, (full[1] // 2, full[0] // 2), interpolation=cv2.INTER_AREA)
+        length /= 2
+    h, w = rgba.shape[:2]
+    angle = math.degrees(math.atan2(dy, dx))
+    centre = (w / 2, h / 2)
+    diag = int(math.ceil(math.hypot(w, h)))
+    fwd = cv2.getRotationMatrix2D(centre, angle, 1.0)
+    fwd[:, 2] += (diag - w) / 2, (diag - h) / 2
+    rot = cv2.warpAffine(rgba, fwd, (diag, diag), flags=cv2.INTER_LINEAR)
+    rot = cv2.blur(rot, (max(1, int(round(length))), 1))
+    inv = cv2.invertAffineTransform(fwd)
+    out = cv2.warpAffine(rot, inv, (w, h), flags=cv2.INTER_LINEAR)
+    if half:
+        out = cv2.resize(out, (full[1], full[0]), interpolation=cv2.INTER_LINEAR)
+    return cv2.cvtColor(out, cv2.COLOR_RGBA2RGB), cv2.extractChannel(out, 3)
+
+
+def _composite_clipped(frame: np.ndarray, rgb: np.ndarray, alpha: np.ndarray,
+                       at: tuple[int, int]) -> None:
+    x0, y0 = at
+    h, w = alpha.shape
+    X0, Y0 = max(x0, 0), max(y0, 0)
+    X1, Y1 = min(x0 + w, frame.shape[1]), min(y0 + h, frame.shape[0])
+    if X1 > X0 and Y1 > Y0:
+        src = np.s_[Y0 - y0:Y1 - y0, X0 - x0:X1 - x0]
+        person.composite(frame[Y0:Y1, X0:X1], rgb[src], np.ascontiguousarray(alpha[src]))
+
+
+__all__ = ["Renderer", "LayerTruth", "HAND", "ARM_SKIN", "FACE_SKIN", "OTHER_SKIN", "CLOTHING"]

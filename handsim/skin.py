@@ -1,0 +1,81 @@
+"""Skin colour: the skin locus, per-person tones, body-region tints and light colour.
+
+Skin chromaticities (r = R/(R+G+B), g = G/(R+G+B)) of every complexion fall in a narrow band,
+the skin locus (Soriano et al., "Skin detection in video under changing illumination
+conditions", 2000): r ~ 0.36-0.56, g ~ 0.27-0.37. The webcam frames in the shared reference
+measure r = 0.41-0.44, g = 0.31 on the hand. A person's tone is drawn around their base colour
+inside that band; regions differ as real skin does (palms lighter and pinker than the back of the
+hand, the forearm slightly darker, the face redder at the cheeks).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+SKIN_LOCUS_R = (0.36, 0.56)
+SKIN_LOCUS_G = (0.27, 0.37)
+#: Per-episode tone variation: relative luminance and chromaticity shift (1 sigma).
+TONE_LUMA_SIGMA, TONE_CHROMA_SIGMA = 0.04, 0.006
+#: Region multipliers on the base tone (R, G, B), from photographs of hands and faces.
+REGION_TINT = {
+    "palm": (1.07, 1.02, 1.02),
+    "back": (1.0, 1.0, 1.0),
+    "forearm": (0.96, 0.95, 0.93),
+    "face": (1.02, 0.97, 0.96),
+    "cheek": (1.05, 0.92, 0.92),
+    "crease": (0.80, 0.72, 0.72),
+    "nail": (1.08, 1.02, 1.04),
+    "shadow": (0.62, 0.56, 0.55),
+}
+#: The camera's white balance is set for this temperature [K] and corrects only part of any
+#: departure from it, as webcam auto white balance does.
+WHITE_POINT_K, AWB_STRENGTH = 5500.0, 0.6
+
+
+def chromaticity(rgb: np.ndarray) -> np.ndarray:
+    """(…, 2) normalised r, g of (…, 3) RGB values."""
+    rgb = np.asarray(rgb, dtype=np.float64)
+    return rgb[..., :2] / np.maximum(rgb.sum(-1, keepdims=True), 1e-9)
+
+
+def in_skin_locus(rgb: np.ndarray) -> bool:
+    r, g = chromaticity(rgb)
+    return SKIN_LOCUS_R[0] <= r <= SKIN_LOCUS_R[1] and SKIN_LOCUS_G[0] <= g <= SKIN_LOCUS_G[1]
+
+
+def draw_tone(base_rgb: tuple[int, int, int], rng: np.random.Generator) -> np.ndarray:
+    """The episode's skin tone: the person's base varied in luminance and along the locus."""
+    base = np.asarray(base_rgb, dtype=np.float64)
+    total = base.sum()
+    r, g = chromaticity(base) + rng.normal(0, TONE_CHROMA_SIGMA, 2)
+    r = np.clip(r, *SKIN_LOCUS_R)
+    g = np.clip(g, *SKIN_LOCUS_G)
+    total *= 1 + rng.normal(0, TONE_LUMA_SIGMA)
+    return np.clip(np.array([r, g, 1 - r - g]) * total, 0, 255)
+
+
+def region(tone: np.ndarray, name: str) -> np.ndarray:
+    """The tone tinted for a body region (see ``REGION_TINT``), as float RGB."""
+    return np.clip(tone * np.asarray(REGION_TINT[name]), 0, 255)
+
+
+def blackbody_rgb(kelvin: float) -> np.ndarray:
+    """Approximate linear-ish sRGB of a blackbody at ``kelvin`` (Tanner Helland's fit), max 1."""
+    t = kelvin / 100.0
+    if t <= 66:
+        r = 255.0
+        g = 99.4708025861 * np.log(t) - 161.1195681661
+        b = 0.0 if t <= 19 else 138.5177312231 * np.log(t - 10) - 305.0447927307
+    else:
+        r = 329.698727446 * (t - 60) ** -0.1332047592
+        g = 288.1221695283 * (t - 60) ** -0.0755148492
+        b = 255.0
+    rgb = np.clip(np.array([r, g, b], dtype=np.float64), 1, 255)
+    return rgb / rgb.max()
+
+
+def white_balance_gains(kelvin: float) -> np.ndarray:
+    """(3,) RGB gains of light at ``kelvin`` as a webcam with partial auto white balance sees it."""
+    ratio = blackbody_rgb(kelvin) / blackbody_rgb(WHITE_POINT_K)
+    gains = ratio ** (1 - AWB_STRENGTH)
+    return gains / gains.mean()
