@@ -48,8 +48,8 @@ def build(
         if name in given:
             continue
         if name not in data:
-            no_default = f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
-            if no_default:
+            missing = dataclasses.MISSING
+            if f.default is missing and f.default_factory is missing:
                 raise ScenarioError(f"{where}: missing required key '{prefix}{name}'")
             continue
         kwargs[name] = _convert(hints[name], data[name], f.metadata, where, prefix + name)
@@ -87,8 +87,8 @@ def _scalar(tp: Any, value: Any, meta: Mapping[str, Any], where: str, key: str) 
     if tp in (int, float):
         ok = isinstance(value, int | float) and not isinstance(value, bool)
         if not ok or (tp is int and not float(value).is_integer()) or not math.isfinite(value):
-            raise ScenarioError(f"{where}: '{key}' must be a{'n integer' if tp is int else ' number'}"
-                                f", got {value!r}")
+            kind = "an integer" if tp is int else "a number"
+            raise ScenarioError(f"{where}: '{key}' must be {kind}, got {value!r}")
         value = tp(value)
         lo, hi = meta.get("range", (-math.inf, math.inf))
         if not lo <= value <= hi:

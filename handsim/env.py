@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Any
 
@@ -146,14 +147,12 @@ class HandTrackingEnv(gym.Env):
 
     # -- internals ------------------------------------------------------------------------------
     def _observe(self) -> np.ndarray:
-        scene = self._scene
         velocity = self._wrist_velocity_px()
         exposure = self.scenario.camera.exposure
         frame, layer = self._renderer.render(self.np_random, tuple(velocity * exposure))
         self._frame, self._layer = frame, layer
-        behind = self._renderer.background_label(layer.head_offset)
+        behind = functools.partial(self._renderer.background_crop, layer.head_offset)
         self._truth = gt.hand_truth(layer, behind, frame.shape[:2])
-        del scene
         return frame.copy()
 
     def _wrist_velocity_px(self) -> np.ndarray:

@@ -26,6 +26,10 @@ BACKGROUND, HAND, ARM_SKIN, FACE_SKIN, OTHER_SKIN, CLOTHING = 0, 1, 2, 3, 4, 5
 #: (image-left) shoulder joint sits.
 SHOULDER_DROP_M, SHOULDER_HALF_M, NECK_HALF_M = 0.20, 0.20, 0.055
 RIGHT_SHOULDER_M = (-0.165, 0.23)
+#: The arm's pivot in the image plane sits lower, at the armpit: a planar chain cannot shorten
+#: its upper arm when the elbow comes forward, so the sleeve is drawn from the true shoulder to
+#: the simulated elbow and shows that foreshortening.
+RIGHT_ARM_PIVOT_M = (-0.15, 0.36)
 FACE_HALF_W_RATIO = 0.34  # face width / face height
 SHIFT = 4  # sub-pixel bits for cv2 drawing
 

@@ -18,11 +18,10 @@ import cv2
 import numpy as np
 
 from handsim import background, person, sensor, skin, textures
-from handsim.person import ARM_SKIN, CLOTHING, FACE_SKIN, HAND, OTHER_SKIN, Sprite
-from handsim.rig import (FINGER_WIDTHS, FOREARM_WIDTHS, PALM_LEN, PALM_WIDTH, THUMB_WIDTH,
-                         HandPose)
-from handsim.scene import Scene
+from handsim.person import ARM_SKIN, CLOTHING, FACE_SKIN, HAND, OTHER_SKIN
+from handsim.rig import FINGER_WIDTHS, FOREARM_WIDTHS, PALM_LEN, PALM_WIDTH, THUMB_WIDTH, HandPose
 from handsim.scenario import Person
+from handsim.scene import Scene
 from handsim.shading import shade8
 
 SHIFT = person.SHIFT
@@ -39,8 +38,8 @@ HEIGHT_SIGMA = 0.45
 NAIL_FLEXION = 1.7
 #: The shading map is computed at 1/SHADING_SCALE resolution (it is smooth).
 SHADING_SCALE = 4
-#: Smears at least this long [px] are computed at half resolution.
-BLUR_HALF_RES_PX = 6.0
+#: Halving passes of the motion blur (2**passes taps along the smear).
+BLUR_PASSES = 3
 #: A second person in the background stands this far from the camera [m].
 SECOND_PERSON_DEPTH_M = 2.4
 #: The skin-coloured object: colours (sRGB) and size [m] at the user's depth.
@@ -166,6 +165,19 @@ class Renderer:
         q = sc.scenario.camera.jpeg_quality
         return (sensor.jpeg(frame, q) if q else frame), truth
 
+    def background_crop(self, head_offset: tuple[int, int], x0: int, y0: int, x1: int,
+                        y1: int) -> np.ndarray:
+        """Labels of the static layers in the box [x0, x1) x [y0, y1), head at its offset."""
+        sl, _, head_label = self._head_roi(head_offset)
+        out = self.base_label[y0:y1, x0:x1].copy()
+        hy0, hx0 = sl[0].start, sl[1].start
+        ix0, iy0 = max(x0, hx0), max(y0, hy0)
+        ix1, iy1 = min(x1, hx0 + head_label.shape[1]), min(y1, hy0 + head_label.shape[0])
+        if ix1 > ix0 and iy1 > iy0:
+            out[iy0 - y0:iy1 - y0, ix0 - x0:ix1 - x0] = head_label[iy0 - hy0:iy1 - hy0,
+                                                                   ix0 - hx0:ix1 - hx0]
+        return out
+
     def background_label(self, head_offset: tuple[int, int]) -> np.ndarray:
         """(H, W) uint8 labels of the static layers with the head at ``head_offset``."""
         sl, _, head_label = self._head_roi(head_offset)
@@ -191,7 +203,8 @@ class Renderer:
         s = lay.hand_scale
         L = self.scene.scenario.person.hand_length_m
         px = {k: cam.project(getattr(pose, k), d) for k in
-              ("shoulder", "elbow", "wrist", "palm", "fingers", "thumb")}
+              ("elbow", "wrist", "palm", "fingers", "thumb")}
+        px["shoulder"] = cam.project(lay.shoulder_hand_m, d)
         margin = int(0.06 * s + abs(blur_px[0]) + abs(blur_px[1])) + 4
         allpts = np.vstack([px["shoulder"][None], px["elbow"][None], px["palm"],
                             px["fingers"].reshape(-1, 2), px["thumb"]])
@@ -317,30 +330,26 @@ def _fix(points: np.ndarray) -> np.ndarray:
 
 def _motion_blur(rgb: np.ndarray, alpha: np.ndarray, dx: float, dy: float
                  ) -> tuple[np.ndarray, np.ndarray]:
-    """Smear premultiplied colour and alpha along (dx, dy): rotate, box-blur, rotate back.
+    """Smear premultiplied colour and alpha along (dx, dy) during the exposure.
 
-    Long smears are computed at half resolution: they erase the detail that would be lost.
+    A box filter along the motion, built by repeated halving: each pass averages the layer with
+    a copy shifted by half the previous shift (``cv2.warpAffine``, sub-pixel), so three passes
+    give eight evenly spaced taps over the smear at a fraction of a rotated filter's cost.
     """
     rgba = cv2.merge([rgb, alpha])
-    full = rgba.shape[:2]
-    length = math.hypot(dx, dy)
-    half = length >= BLUR_HALF_RES_PX
-    if half:
-        rgba = cv2.resize(rgba, (full[1] // 2, full[0] // 2), interpolation=cv2.INTER_AREA)
-        length /= 2
-    h, w = rgba.shape[:2]
-    angle = math.degrees(math.atan2(dy, dx))
-    centre = (w / 2, h / 2)
-    diag = int(math.ceil(math.hypot(w, h)))
-    fwd = cv2.getRotationMatrix2D(centre, angle, 1.0)
-    fwd[:, 2] += (diag - w) / 2, (diag - h) / 2
-    rot = cv2.warpAffine(rgba, fwd, (diag, diag), flags=cv2.INTER_LINEAR)
-    rot = cv2.blur(rot, (max(1, int(round(length))), 1))
-    inv = cv2.invertAffineTransform(fwd)
-    out = cv2.warpAffine(rot, inv, (w, h), flags=cv2.INTER_LINEAR)
-    if half:
-        out = cv2.resize(out, (full[1], full[0]), interpolation=cv2.INTER_LINEAR)
-    return cv2.cvtColor(out, cv2.COLOR_RGBA2RGB), cv2.extractChannel(out, 3)
+    h, w = alpha.shape
+    passes = BLUR_PASSES if math.hypot(dx, dy) > 4 else 2
+    sx, sy = dx / 2, dy / 2
+    # Centre the smear on the frame time: start half a smear back.
+    m = np.float32([[1, 0, -dx / 2 + dx / 2 ** (passes + 1)],
+                    [0, 1, -dy / 2 + dy / 2 ** (passes + 1)]])
+    rgba = cv2.warpAffine(rgba, m, (w, h), flags=cv2.INTER_LINEAR)
+    for _ in range(passes):
+        shifted = cv2.warpAffine(rgba, np.float32([[1, 0, sx], [0, 1, sy]]), (w, h),
+                                 flags=cv2.INTER_LINEAR)
+        rgba = cv2.addWeighted(rgba, 0.5, shifted, 0.5, 0.0)
+        sx, sy = sx / 2, sy / 2
+    return cv2.cvtColor(rgba, cv2.COLOR_RGBA2RGB), cv2.extractChannel(rgba, 3)
 
 
 def _composite_clipped(frame: np.ndarray, rgb: np.ndarray, alpha: np.ndarray,

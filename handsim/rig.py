@@ -78,17 +78,19 @@ class Rig:
         self.substeps = substeps
         self.space = pymunk.Space()
         self.space.gravity = (0.0, 0.0)  # the user holds the arm up; muscles are the springs
-        self.shoulder = np.asarray(shoulder, dtype=float)
+        self.shoulder = np.asarray(shoulder, dtype=float)  # the chain's pivot
         L = hand_length_m
         elbow = _elbow_ik(self.shoulder, np.asarray(wrist, float), UPPER_ARM * L, FOREARM * L)
         static = self.space.static_body
-        self.upper = _segment(self.space, self.shoulder, elbow, FOREARM_WIDTHS[1] * L / 2)
-        self.forearm = _segment(self.space, elbow, wrist, FOREARM_WIDTHS[1] * L / 2)
-        self.forearm.angle = self.upper.angle + _wrap(self.forearm.angle - self.upper.angle)
-        palm_end = np.asarray(wrist) + PALM_LEN * L * np.array([math.cos(hand_angle),
-                                                                math.sin(hand_angle)])
-        self.palm = _segment(self.space, wrist, palm_end, PALM_WIDTH * L / 2)
-        self.palm.angle = self.forearm.angle + _wrap(self.palm.angle - self.forearm.angle)
+        # Body angles are continuous: the palm takes the driver's roll exactly and the arm's
+        # angles follow from it by wrapped differences, so no spring starts a turn away.
+        palm_end = np.asarray(wrist) + PALM_LEN * L * _unit(hand_angle)
+        self.palm = _segment(self.space, wrist, palm_end, PALM_WIDTH * L / 2, hand_angle)
+        fore = _direction(elbow, wrist)
+        fore = hand_angle - _wrap(hand_angle - fore)
+        self.forearm = _segment(self.space, elbow, wrist, FOREARM_WIDTHS[1] * L / 2, fore)
+        upper = fore - _wrap(fore - _direction(self.shoulder, elbow))
+        self.upper = _segment(self.space, self.shoulder, elbow, FOREARM_WIDTHS[1] * L / 2, upper)
         _pivot(self.space, static, self.upper, self.shoulder)
         _pivot(self.space, self.upper, self.forearm, elbow)
         self.space.add(pymunk.RotaryLimitJoint(self.upper, self.forearm,
@@ -125,7 +127,7 @@ class Rig:
         L = self.length
         base = self._palm_point(KNUCKLES[f])
         tip = base + FINGER_LENS[f, 0] * L * _unit(self.palm.angle)
-        ray = _segment(self.space, base, tip, FINGER_WIDTHS[f] * L / 2)
+        ray = _segment(self.space, base, tip, FINGER_WIDTHS[f] * L / 2, self.palm.angle)
         _pivot(self.space, self.palm, ray, base)
         self.rays.append(ray)
         self._drive(self.palm, ray, joint=f, inertia=ray.moment)
@@ -133,7 +135,7 @@ class Rig:
         x = np.array([FLEX_ANCHOR_X + f, 0.0])
         for p in range(3):
             nxt = x + np.array([FINGER_LENS[f, p] * L, 0.0])
-            body = _segment(self.space, x, nxt, FINGER_WIDTHS[f] * L / 2 * (1 - 0.08 * p))
+            body = _segment(self.space, x, nxt, FINGER_WIDTHS[f] * L / 2 * (1 - 0.08 * p), 0.0)
             _pivot(self.space, prev, body, x)
             chain.append(body)
             prev, x = body, nxt
@@ -150,7 +152,7 @@ class Rig:
         bodies, parent = [], self.palm
         for p in range(3):
             nxt = x + THUMB_LENS[p] * L * _unit(angle)
-            body = _segment(self.space, x, nxt, THUMB_WIDTH * L / 2 * (1 - 0.08 * p))
+            body = _segment(self.space, x, nxt, THUMB_WIDTH * L / 2 * (1 - 0.08 * p), angle)
             _pivot(self.space, parent, body, x)
             bodies.append(body)
             parent, x = body, nxt
@@ -267,13 +269,21 @@ def _unit(angle: float) -> np.ndarray:
     return np.array([math.cos(angle), math.sin(angle)])
 
 
-def _segment(space: pymunk.Space, a: np.ndarray, b: np.ndarray, radius: float) -> pymunk.Body:
-    """A dynamic body with its joint at the local origin and its length along local +x."""
+def _direction(a: np.ndarray, b: np.ndarray) -> float:
+    return math.atan2(b[1] - a[1], b[0] - a[0])
+
+
+def _segment(space: pymunk.Space, a: np.ndarray, b: np.ndarray, radius: float,
+             angle: float) -> pymunk.Body:
+    """A dynamic body from ``a`` to ``b``: joint at the local origin, length along local +x.
+
+    ``angle`` is the body's (continuous) angle, equal to the direction a->b modulo 2 pi.
+    """
     a, b = np.asarray(a, float), np.asarray(b, float)
     length = float(np.hypot(*(b - a)))
     body = pymunk.Body()
     body.position = tuple(a)
-    body.angle = math.atan2(b[1] - a[1], b[0] - a[0])
+    body.angle = angle
     shape = pymunk.Segment(body, (0, 0), (length, 0), radius)
     shape.mass = SEGMENT_DENSITY * math.pi * radius**2 * length
     shape.filter = pymunk.ShapeFilter(group=GROUP)

@@ -9,9 +9,9 @@ the sleeves, the motion, and optionally the lighting, camera and scene tables. E
 
 from __future__ import annotations
 
+import importlib.util
 import tomllib
 from dataclasses import dataclass, field, replace
-import importlib.util
 from pathlib import Path
 from typing import Any
 
@@ -157,7 +157,8 @@ def _read_toml(text: str, where: str) -> dict[str, Any]:
 def load_people() -> dict[str, Person]:
     """The simulated people of ``scenarios/people.toml``, by name."""
     data = _read_toml((_scenario_root() / PEOPLE_FILE).read_text(), PEOPLE_FILE)
-    return {name: build(Person, {"name": name, **table}, PEOPLE_FILE) for name, table in data.items()}
+    return {name: build(Person, {"name": name, **table}, PEOPLE_FILE)
+            for name, table in data.items()}
 
 
 def scenario_names(suite: str | None = None) -> list[str]:

@@ -15,7 +15,7 @@ import numpy as np
 from handsim import trajectory
 from handsim.camera import Camera
 from handsim.lighting import LightingTimeline
-from handsim.person import RIGHT_SHOULDER_M
+from handsim.person import RIGHT_ARM_PIVOT_M, RIGHT_SHOULDER_M
 from handsim.posture import POSTURES
 from handsim.rig import FOREARM, UPPER_ARM, HandPose, Rig
 from handsim.scenario import Scenario
@@ -29,6 +29,7 @@ FACE_X_FRACTION, FACE_X_JITTER_PX = 0.52, 30.0
 FACE_Y_FRACTION, FACE_Y_JITTER_PX = 0.30, 12.0
 #: The wrist target stays inside this fraction of the arm's reach.
 REACH_FRACTION = 0.97
+MIN_REACH_FACTOR = 1.15  # and at least this much beyond the folded arm's |forearm - upper arm|
 
 
 @dataclass(frozen=True)
@@ -41,7 +42,8 @@ class Layout:
     body_scale: float  # [px/m] at the face
     hand_scale: float  # [px/m] at the hand
     face_hand_m: np.ndarray  # face centre expressed in the hand plane [m]
-    shoulder_hand_m: np.ndarray  # right shoulder in the hand plane [m]
+    shoulder_hand_m: np.ndarray  # right shoulder in the hand plane [m] (where the sleeve starts)
+    pivot_hand_m: np.ndarray  # the arm chain's pivot in the hand plane [m]
 
 
 def make_layout(scenario: Scenario, camera: Camera, rng: np.random.Generator) -> Layout:
@@ -51,9 +53,10 @@ def make_layout(scenario: Scenario, camera: Camera, rng: np.random.Generator) ->
             camera.height * FACE_Y_FRACTION + rng.uniform(-1, 1) * FACE_Y_JITTER_PX)
     s_body = camera.scale(d_body)
     shoulder_px = np.array(face) + np.array(RIGHT_SHOULDER_M) * s_body
+    pivot_px = np.array(face) + np.array(RIGHT_ARM_PIVOT_M) * s_body
     return Layout(face, d_body, d_hand, s_body, camera.scale(d_hand),
                   camera.unproject(np.array(face), d_hand),
-                  camera.unproject(shoulder_px, d_hand))
+                  camera.unproject(shoulder_px, d_hand), camera.unproject(pivot_px, d_hand))
 
 
 class Scene:
@@ -70,13 +73,14 @@ class Scene:
         centre = self.layout.face_hand_m + trajectory.hand_path(scenario.motion, n, dt, rng)
         self.roll = trajectory.hand_roll(n, dt, rng)
         offset = HAND_CENTRE_FROM_WRIST * L * np.stack([np.cos(self.roll), np.sin(self.roll)], 1)
-        self.wrist_targets = _within_reach(centre - offset, self.layout.shoulder_hand_m,
+        self.wrist_targets = _within_reach(centre - offset, self.layout.pivot_hand_m,
+                                           MIN_REACH_FACTOR * abs(FOREARM - UPPER_ARM) * L,
                                            REACH_FRACTION * (UPPER_ARM + FOREARM) * L)
         self.postures = trajectory.posture_schedule(scenario.motion, scenario.frames, self.fps,
                                                     rng)
         self.sway = trajectory.head_sway(scenario.frames, self.fps, rng)
         self.lighting = LightingTimeline(scenario.lighting, scenario.frames, self.fps, rng)
-        self.rig = Rig(L, self.layout.shoulder_hand_m, self.wrist_targets[0], float(self.roll[0]),
+        self.rig = Rig(L, self.layout.pivot_hand_m, self.wrist_targets[0], float(self.roll[0]),
                        self.fps, SUBSTEPS)
         self.rig.set_posture_now(POSTURES[self.postures[0][1]].vector())
         self.frame = 0
@@ -111,7 +115,8 @@ class Scene:
         return np.array([math.cos(az), -math.sin(az)])
 
 
-def _within_reach(points: np.ndarray, shoulder: np.ndarray, reach: float) -> np.ndarray:
-    d = points - shoulder
-    r = np.hypot(d[:, 0], d[:, 1])[:, None]
-    return shoulder + d * np.minimum(1.0, reach / np.maximum(r, 1e-9))
+def _within_reach(points: np.ndarray, pivot: np.ndarray, near: float, far: float) -> np.ndarray:
+    """Points moved radially into the annulus near <= |p - pivot| <= far a two-link arm reaches."""
+    d = points - pivot
+    r = np.maximum(np.hypot(d[:, 0], d[:, 1])[:, None], 1e-9)
+    return pivot + d * (np.clip(r, near, far) / r)

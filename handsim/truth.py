@@ -10,6 +10,7 @@ second person), 5 clothing, hair and objects.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import cv2
@@ -35,9 +36,9 @@ class HandTruth:
     mask: np.ndarray  # (h, w) bool crop of the visible hand
 
 
-def hand_truth(layer: LayerTruth, face_label: np.ndarray, frame_shape: tuple[int, int]
-               ) -> HandTruth:
-    """Hand truth from the moving layer and the labels behind it (``face_label``: (H, W))."""
+def hand_truth(layer: LayerTruth, behind: Callable[[int, int, int, int], np.ndarray],
+               frame_shape: tuple[int, int]) -> HandTruth:
+    """Hand truth from the moving layer; ``behind(x0, y0, x1, y1)`` gives the labels under it."""
     H, W = frame_shape
     ox, oy = layer.origin
     hand = layer.label == HAND
@@ -55,8 +56,8 @@ def hand_truth(layer: LayerTruth, face_label: np.ndarray, frame_shape: tuple[int
     m = cv2.moments(crop.astype(np.uint8), binaryImage=True)
     cx, cy = m["m10"] / m["m00"] + X0, m["m01"] / m["m00"] + Y0
     bx, by, bw, bh = cv2.boundingRect(crop.astype(np.uint8))
-    behind = face_label[Y0:Y1, X0:X1] == FACE_SKIN
-    over = np.count_nonzero(behind & crop) >= OVER_FACE_FRACTION * visible
+    face = behind(X0, Y0, X1, Y1) == FACE_SKIN
+    over = np.count_nonzero(face & crop) >= OVER_FACE_FRACTION * visible
     return HandTruth((float(cx), float(cy)), (bx + X0, by + Y0, bw, bh), visible / total,
                      bool(over), (X0, Y0), crop.copy())
 

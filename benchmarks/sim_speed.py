@@ -1,0 +1,70 @@
+"""Simulator speed: env steps per second at 640x480 with ground truth, in one and two processes.
+
+    python benchmarks/sim_speed.py [--json] [--scenario quick/001] [--steps 300] [--repeats 5]
+
+Each figure is the median of ``--repeats`` runs of ``--steps`` steps (the machine is shared and
+noisy). Two processes use Gymnasium's async vector env; a vector step counts as two env steps.
+With ``--json`` the last line is ``{"steps_per_s": ..., "steps_per_s_2proc": ...}``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import time
+
+import gymnasium as gym
+import numpy as np
+
+import handsim  # noqa: F401  (registers the env)
+
+
+def one_process(scenario: str, steps: int) -> float:
+    env = gym.make("handsim/HandTracking-v0", scenario=scenario)
+    obs, info = env.reset(seed=0)
+    action = np.array([320, 240], np.float32)
+    start = time.perf_counter()
+    for _ in range(steps):
+        obs, _, term, _, info = env.step(action)
+        if term:
+            env.reset()
+    rate = steps / (time.perf_counter() - start)
+    env.close()
+    return rate
+
+
+def two_processes(scenario: str, steps: int) -> float:
+    envs = gym.make_vec("handsim/HandTracking-v0", num_envs=2, vectorization_mode="async",
+                        scenario=scenario)
+    envs.reset(seed=0)
+    action = np.full((2, 2), 100, np.float32)
+    start = time.perf_counter()
+    for _ in range(steps):
+        envs.step(action)  # autoreset handles episode ends
+    rate = 2 * steps / (time.perf_counter() - start)
+    envs.close()
+    return rate
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--scenario", default="quick/001")
+    p.add_argument("--steps", type=int, default=300)
+    p.add_argument("--repeats", type=int, default=5)
+    a = p.parse_args()
+    one = [one_process(a.scenario, a.steps) for _ in range(a.repeats)]
+    two = [two_processes(a.scenario, a.steps) for _ in range(a.repeats)]
+    r1, r2 = statistics.median(one), statistics.median(two)
+    print(f"scenario {a.scenario}, {a.steps} steps x {a.repeats} runs, median")
+    print(f"1 process : {r1:7.1f} steps/s  ({1000 / r1:.2f} ms/step)  runs: "
+          + ", ".join(f"{v:.0f}" for v in one))
+    print(f"2 process : {r2:7.1f} steps/s  ({r2 / r1:.2f}x)  runs: "
+          + ", ".join(f"{v:.0f}" for v in two))
+    if a.json:
+        print(json.dumps({"steps_per_s": round(r1, 1), "steps_per_s_2proc": round(r2, 1)}))
+
+
+if __name__ == "__main__":
+    main()
