@@ -3,17 +3,20 @@
     python benchmarks/sim_speed.py [--json] [--scenario quick/001] [--steps 300] [--repeats 5]
 
 Each figure is the median of ``--repeats`` runs of ``--steps`` steps (the machine is shared and
-noisy). Two processes use Gymnasium's async vector env; a vector step counts as two env steps.
+noisy). Two processes use Gymnasium's async vector env (shared memory, no copy of the batch,
+one OpenCV thread per worker); a vector step counts as two env steps.
 With ``--json`` the last line is ``{"steps_per_s": ..., "steps_per_s_2proc": ...}``.
 """
 
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import statistics
 import time
 
+import cv2
 import gymnasium as gym
 import numpy as np
 
@@ -34,9 +37,14 @@ def one_process(scenario: str, steps: int) -> float:
     return rate
 
 
+def _worker_env(scenario: str) -> gym.Env:
+    cv2.setNumThreads(1)  # one process per core: OpenCV's own threads would only contend
+    return gym.make("handsim/HandTracking-v0", scenario=scenario)
+
+
 def two_processes(scenario: str, steps: int) -> float:
-    envs = gym.make_vec("handsim/HandTracking-v0", num_envs=2, vectorization_mode="async",
-                        scenario=scenario)
+    # copy=False: the batch is read from shared memory in place, not copied each step.
+    envs = gym.vector.AsyncVectorEnv([functools.partial(_worker_env, scenario)] * 2, copy=False)
     envs.reset(seed=0)
     action = np.full((2, 2), 100, np.float32)
     start = time.perf_counter()

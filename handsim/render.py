@@ -38,8 +38,13 @@ HEIGHT_SIGMA = 0.45
 NAIL_FLEXION = 1.7
 #: The shading map is computed at 1/SHADING_SCALE resolution (it is smooth).
 SHADING_SCALE = 4
-#: Halving passes of the motion blur (2**passes taps along the smear).
-BLUR_PASSES = 3
+#: Halving passes of the motion blur (2**passes taps along the smear); smears up to
+#: BLUR_SHORT_PX get two passes; from BLUR_HALF_RES_PX on they are computed at half resolution.
+BLUR_PASSES, BLUR_SHORT_PX, BLUR_HALF_RES_PX = 3, 4.0, 8.0
+#: Smears shorter than this [px] are within the lens's own softness and are not drawn.
+BLUR_MIN_PX = 1.5
+#: Motion within atan(0.25) = 14 deg of an image axis is smeared along that axis alone.
+AXIS_TOLERANCE = 0.25
 #: A second person in the background stands this far from the camera [m].
 SECOND_PERSON_DEPTH_M = 2.4
 #: The skin-coloured object: colours (sRGB) and size [m] at the user's depth.
@@ -210,16 +215,24 @@ class Renderer:
                             px["fingers"].reshape(-1, 2), px["thumb"]])
         x0, y0 = np.floor(allpts.min(0)).astype(int) - margin
         x1, y1 = np.ceil(allpts.max(0)).astype(int) + margin
+        # The label canvas is unclipped (the hand's off-frame part counts for its visibility);
+        # the colour canvas only covers what the frame shows.
         origin = np.array([x0, y0], float)
-        rgba = np.zeros((y1 - y0, x1 - x0, 4), np.uint8)
         label = np.zeros((y1 - y0, x1 - x0), np.uint8)
+        cx0, cy0 = max(x0, 0), max(y0, 0)
+        cx1, cy1 = max(min(x1, self.width), cx0 + 1), max(min(y1, self.height), cy0 + 1)
+        corigin = np.array([cx0, cy0], float)
+        rgb = np.zeros((cy1 - cy0, cx1 - cx0, 3), np.uint8)
+        alpha = np.zeros((cy1 - cy0, cx1 - cx0), np.uint8)
         c = self.colours
 
         def cap(a, b, width, colour, value):
-            p, q = tuple(_fix(a - origin)), tuple(_fix(b - origin))
             t = max(1, int(round(width)))
-            cv2.line(rgba, p, q, colour, t, cv2.LINE_AA, SHIFT)
-            cv2.line(label, p, q, value, t, cv2.LINE_8, SHIFT)
+            p, q = tuple(_fix(a - corigin)), tuple(_fix(b - corigin))
+            cv2.line(rgb, p, q, colour, t, cv2.LINE_AA, SHIFT)
+            cv2.line(alpha, p, q, 255, t, cv2.LINE_AA, SHIFT)
+            cv2.line(label, tuple(_fix(a - origin)), tuple(_fix(b - origin)), value, t,
+                     cv2.LINE_8, SHIFT)
 
         # Arm: the upper arm from the shoulder, then the forearm, tapered to the wrist.
         arm_w = UPPER_ARM_WIDTH_M * s
@@ -227,15 +240,17 @@ class Renderer:
         if self.sleeves == "short":
             cut = sh + 0.5 * (el - sh)
             cap(cut, el, arm_w, c["forearm"], ARM_SKIN)
-            self._forearm(rgba, label, el, wr, origin, L * s, c["forearm"], ARM_SKIN)
+            self._forearm((rgb, alpha, label), el, wr, (corigin, origin), L * s, c["forearm"],
+                          ARM_SKIN)
             cap(sh, cut, arm_w * 1.15, c["sleeve"], CLOTHING)
         else:
             cap(sh, el, arm_w * 1.15, c["sleeve"], CLOTHING)
-            self._forearm(rgba, label, el, wr, origin, L * s * 1.12, c["sleeve"], CLOTHING)
+            self._forearm((rgb, alpha, label), el, wr, (corigin, origin), L * s * 1.12,
+                          c["sleeve"], CLOTHING)
         # Hand: palm, fingers, thumb (in front of the palm when it crosses it).
-        palm = _fix(px["palm"] - origin)
-        cv2.fillPoly(rgba, [palm], c["palm"], cv2.LINE_AA, SHIFT)
-        cv2.fillPoly(label, [palm], HAND, cv2.LINE_8, SHIFT)
+        cv2.fillPoly(rgb, [_fix(px["palm"] - corigin)], c["palm"], cv2.LINE_AA, SHIFT)
+        cv2.fillPoly(alpha, [_fix(px["palm"] - corigin)], 255, cv2.LINE_AA, SHIFT)
+        cv2.fillPoly(label, [_fix(px["palm"] - origin)], HAND, cv2.LINE_8, SHIFT)
         for f in range(4):
             pts = px["fingers"][f]
             for p in range(3):
@@ -245,30 +260,33 @@ class Renderer:
         th = px["thumb"]
         for p in range(3):
             cap(th[p], th[p + 1], THUMB_WIDTH * L * s * (1 - 0.08 * p), c["palm"], HAND)
-        alpha = cv2.extractChannel(rgba, 3)
-        rgb = cv2.cvtColor(rgba, cv2.COLOR_RGBA2RGB)
-        self._details(rgb, pose, px, origin, L * s)
+        self._details(rgb, pose, px, corigin, L * s)
         light = shade8(alpha, self.light, HEIGHT_SIGMA * FINGER_WIDTHS[1] * L * s, self.shading,
                        scale=SHADING_SCALE)
-        cv2.multiply(light, self._texture(pose, origin, alpha.shape), dst=light, scale=1 / 128)
+        cv2.multiply(light, self._texture(pose, corigin, alpha.shape), dst=light, scale=1 / 128)
         cv2.multiply(rgb, cv2.cvtColor(light, cv2.COLOR_GRAY2RGB), dst=rgb, scale=1 / 128)
-        if abs(blur_px[0]) + abs(blur_px[1]) >= 1.5:
-            rgb, alpha = _motion_blur(rgb, alpha, *blur_px)
-        _composite_clipped(frame, rgb, alpha, (x0, y0))
+        shift = (0, 0)
+        if math.hypot(*blur_px) >= BLUR_MIN_PX:
+            rgb, alpha, shift = _motion_blur(rgb, alpha, *blur_px)
+        _composite_clipped(frame, rgb, alpha, (cx0 + shift[0], cy0 + shift[1]))
         return LayerTruth((int(x0), int(y0)), label, head_offset)
 
-    def _forearm(self, rgba, label, elbow, wrist, origin, Ls, colour, value) -> None:
+    def _forearm(self, canvases, elbow, wrist, origins, Ls, colour, value) -> None:
+        """A tapered forearm, rounded at both ends, on the (colour, alpha, label) canvases.
+
+        ``origins``: the frame positions of the colour (and alpha) canvas and of the label one.
+        """
+        rgb, alpha, label = canvases
         d = wrist - elbow
         n = np.array([-d[1], d[0]]) / max(float(np.hypot(*d)), 1e-6)
         we, ww = FOREARM_WIDTHS[1] * Ls / 2, FOREARM_WIDTHS[0] * Ls / 2
         quad = np.array([elbow + n * we, wrist + n * ww, wrist - n * ww, elbow - n * we])
-        p = _fix(quad - origin)
-        cv2.fillConvexPoly(rgba, p, colour, cv2.LINE_AA, SHIFT)
-        cv2.fillConvexPoly(label, p, value, cv2.LINE_8, SHIFT)
-        for centre, r in ((elbow, we), (wrist, ww)):
-            q = tuple(_fix(centre - origin))
-            cv2.circle(rgba, q, int(r * 16), colour, -1, cv2.LINE_AA, SHIFT)
-            cv2.circle(label, q, int(r * 16), value, -1, cv2.LINE_8, SHIFT)
+        for canvas, origin, col, aa in ((rgb, origins[0], colour, cv2.LINE_AA),
+                                        (alpha, origins[0], 255, cv2.LINE_AA),
+                                        (label, origins[1], value, cv2.LINE_8)):
+            cv2.fillConvexPoly(canvas, _fix(quad - origin), col, aa, SHIFT)
+            for centre, r in ((elbow, we), (wrist, ww)):
+                cv2.circle(canvas, tuple(_fix(centre - origin)), int(r * 16), col, -1, aa, SHIFT)
 
     def _details(self, rgb, pose: HandPose, px, origin, Ls) -> None:
         """Creases at the finger joints and on the palm, and nails where they face the camera."""
@@ -329,27 +347,42 @@ def _fix(points: np.ndarray) -> np.ndarray:
 
 
 def _motion_blur(rgb: np.ndarray, alpha: np.ndarray, dx: float, dy: float
-                 ) -> tuple[np.ndarray, np.ndarray]:
-    """Smear premultiplied colour and alpha along (dx, dy) during the exposure.
+                 ) -> tuple[np.ndarray, np.ndarray, tuple[int, int]]:
+    """Smear premultiplied colour and alpha along (dx, dy) [px], the motion during the exposure.
 
-    A box filter along the motion, built by repeated halving: each pass averages the layer with
-    a copy shifted by half the previous shift (``cv2.warpAffine``, sub-pixel), so three passes
-    give eight evenly spaced taps over the smear at a fraction of a rotated filter's cost.
+    Returns the smeared layers and the whole-pixel offset at which to composite them so that the
+    smear is centred on the hand's position at the frame time (where the ground truth is). Near
+    axis-aligned motion is a 1-D box filter (``cv2.blur``); other directions use repeated
+    halving: each pass averages the layer with a copy shifted by half the previous shift, so n
+    passes give 2**n evenly spaced taps. Long smears run at half resolution: the smear erases
+    the detail that halving loses.
     """
+    length = math.hypot(dx, dy)
+    k = int(round(length)) + 1
+    if abs(dy) <= AXIS_TOLERANCE * abs(dx):
+        return cv2.blur(rgb, (k, 1)), cv2.blur(alpha, (k, 1)), (0, 0)
+    if abs(dx) <= AXIS_TOLERANCE * abs(dy):
+        return cv2.blur(rgb, (1, k)), cv2.blur(alpha, (1, k)), (0, 0)
     rgba = cv2.merge([rgb, alpha])
     h, w = alpha.shape
-    passes = BLUR_PASSES if math.hypot(dx, dy) > 4 else 2
-    sx, sy = dx / 2, dy / 2
-    # Centre the smear on the frame time: start half a smear back.
-    m = np.float32([[1, 0, -dx / 2 + dx / 2 ** (passes + 1)],
-                    [0, 1, -dy / 2 + dy / 2 ** (passes + 1)]])
-    rgba = cv2.warpAffine(rgba, m, (w, h), flags=cv2.INTER_LINEAR)
+    half = length >= BLUR_HALF_RES_PX
+    scale = 2 if half else 1
+    if half:
+        rgba = cv2.resize(rgba, (w // 2, h // 2), interpolation=cv2.INTER_AREA)
+    size = (rgba.shape[1], rgba.shape[0])
+    passes = BLUR_PASSES if length > BLUR_SHORT_PX else 2
+    sx, sy = -dx / 2 / scale, -dy / 2 / scale
     for _ in range(passes):
-        shifted = cv2.warpAffine(rgba, np.float32([[1, 0, sx], [0, 1, sy]]), (w, h),
+        shifted = cv2.warpAffine(rgba, np.float32([[1, 0, sx], [0, 1, sy]]), size,
                                  flags=cv2.INTER_LINEAR)
         rgba = cv2.addWeighted(rgba, 0.5, shifted, 0.5, 0.0)
         sx, sy = sx / 2, sy / 2
-    return cv2.cvtColor(rgba, cv2.COLOR_RGBA2RGB), cv2.extractChannel(rgba, 3)
+    if half:
+        rgba = cv2.resize(rgba, (w, h), interpolation=cv2.INTER_LINEAR)
+    # The taps span [-(1 - 2**-passes) d, 0]; move their middle back onto the frame time.
+    centre = (1 - 2.0**-passes) / 2
+    offset = (int(round(dx * centre)), int(round(dy * centre)))
+    return cv2.cvtColor(rgba, cv2.COLOR_RGBA2RGB), cv2.extractChannel(rgba, 3), offset
 
 
 def _composite_clipped(frame: np.ndarray, rgb: np.ndarray, alpha: np.ndarray,
