@@ -1,0 +1,167 @@
+"""Mean Shift Embedded Particle Filter (Shan, Tan, Wei, Pattern Recognition 40(7), 2007).
+
+Only the paper's abstract is at hand, so the details are reconstructed the usual way; each
+choice is a parameter:
+
+* State per particle: window centre (x, y), velocity (vx, vy) [px/frame] and log-scale of the
+  window (the start box's size times exp(log-scale)).
+* Dynamics: constant velocity, damped by ``velocity_damping``, with Gaussian noise of
+  ``position_noise`` x (w + h) / 2 on the centre, ``velocity_noise`` x (w + h) / 2 on the
+  velocity and ``scale_noise`` on the log-scale.
+* Likelihood map: the hue-saturation back-projection of the start box (skin colour, in [0, 1])
+  fused with frame differencing, L = skin x (``motion_floor`` + (1 - motion_floor) x moving),
+  where moving marks pixels whose grey level changed by more than ``motion_threshold``
+  (dilated), as Shan et al. combine colour with a motion cue.
+* Mean shift: ``mean_shift_iterations`` steps per particle toward the centroid of L in its
+  window, all particles at once: integral images of L, xL and yL make each window sum four
+  look-ups, so a step is O(1) per particle.
+* Weight: exp(-``likelihood_sharpness`` x (1 - rho)), rho the mean of L in the particle's window
+  after mean shift. Estimate: the weighted mean of the particles. Systematic resampling every
+  frame. The particle's velocity becomes its displacement over the frame, mean shift included.
+* Lost when the best window's rho falls below ``lost_below``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from tracker import colour
+from tracker.api import Tracker, TrackResult
+from tracker.params import check, rng_field
+
+
+@dataclass(frozen=True)
+class MSEPFParams:
+    """MSEPF as the HTFOA paper ran it (100 particles), with reconstructed details."""
+
+    n_particles: int = rng_field(1, 100000, 100, "particles (the paper: 100)")
+    mean_shift_iterations: int = rng_field(0, 50, 3, "mean-shift steps per particle")
+    position_noise: float = rng_field(0.0, 5.0, 0.15, "centre noise x (w + h) / 2")
+    velocity_noise: float = rng_field(0.0, 5.0, 0.05, "velocity noise x (w + h) / 2")
+    scale_noise: float = rng_field(0.0, 1.0, 0.03, "log-scale noise per frame")
+    velocity_damping: float = rng_field(0.0, 1.0, 0.7, "velocity kept per frame")
+    motion_floor: float = rng_field(0.0, 1.0, 0.5, "weight of still skin pixels")
+    motion_threshold: float = rng_field(0.0, 255.0, 12.0, "grey-level change that is motion")
+    likelihood_sharpness: float = rng_field(0.0, 1000.0, 12.0, "lambda of the weights")
+    lost_below: float = rng_field(0.0, 1.0, 0.08, "lost when the best window's mean L is less")
+    seed: int = rng_field(0, 2**32 - 1, 0, "seed of the particle noise and resampling")
+
+    def __post_init__(self) -> None:
+        check(self)
+
+
+def window_sums(integral: np.ndarray, x0: np.ndarray, y0: np.ndarray, x1: np.ndarray,
+                y1: np.ndarray) -> np.ndarray:
+    """Sums over windows [x0, x1) x [y0, y1) of the image whose ``cv2.integral`` is given."""
+    return integral[y1, x1] - integral[y0, x1] - integral[y1, x0] + integral[y0, x0]
+
+
+def mean_shift(L: np.ndarray, centres: np.ndarray, size: np.ndarray, iterations: int
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """Move (P, 2) window centres toward the centroid of L in (P, 2) windows; O(1) per step.
+
+    Returns the new centres and each window's mean of L after the last step.
+    """
+    h, w = L.shape
+    yy, xx = np.mgrid[0:h, 0:w].astype(np.float32)
+    s, sx, sy = (cv2.integral(img, sdepth=cv2.CV_64F) for img in (L, L * xx, L * yy))
+    c = centres.astype(np.float64).copy()
+    half = size / 2.0
+
+    def corners(c):
+        x0 = np.clip(np.round(c[:, 0] - half[:, 0]), 0, w).astype(np.intp)
+        x1 = np.clip(np.round(c[:, 0] + half[:, 0]), 0, w).astype(np.intp)
+        y0 = np.clip(np.round(c[:, 1] - half[:, 1]), 0, h).astype(np.intp)
+        y1 = np.clip(np.round(c[:, 1] + half[:, 1]), 0, h).astype(np.intp)
+        return x0, y0, x1, y1
+
+    for _ in range(iterations):
+        box = corners(c)
+        m0 = window_sums(s, *box)
+        has = m0 > 1e-9
+        c[has, 0] = window_sums(sx, *box)[has] / m0[has] + 0.5
+        c[has, 1] = window_sums(sy, *box)[has] / m0[has] + 0.5
+    x0, y0, x1, y1 = corners(c)
+    area = np.maximum((x1 - x0) * (y1 - y0), 1)
+    return c, window_sums(s, x0, y0, x1, y1) / area
+
+
+class MSEPF(Tracker):
+    """Mean Shift Embedded Particle Filter. See the module docstring."""
+
+    name = "msepf"
+
+    def __init__(self, params: MSEPFParams | None = None) -> None:
+        super().__init__()
+        self.p = params or MSEPFParams()
+
+    def _init(self, frame: np.ndarray, box) -> TrackResult:
+        p = self.p
+        self.rng = np.random.default_rng(p.seed)
+        x, y, w, h = box
+        self.base = np.array([w, h], np.float64)
+        self.spread = (w + h) / 2
+        self.model = colour.learn_hue_sat(frame, box)
+        n = p.n_particles
+        self.pos = np.tile([x + w / 2, y + h / 2], (n, 1)).astype(np.float64)
+        self.vel = np.zeros((n, 2))
+        self.logs = np.zeros(n)
+        self.prev_gray = cv2.cvtColor(frame, cv2.COLOR_RGB2GRAY)
+        self.estimate = self.pos[0].copy()
+        self.size = self.base.copy()
+        return self._result(False)
+
+    def _update(self, frame: np.ndarray) -> TrackResult:
+        p, rng = self.p, self.rng
+        n = p.n_particles
+        before = self.pos.copy()
+        self.pos += self.vel + rng.normal(0, p.position_noise * self.spread, (n, 2))
+        self.vel = p.velocity_damping * self.vel + rng.normal(0, p.velocity_noise * self.spread,
+                                                              (n, 2))
+        self.logs += rng.normal(0, p.scale_noise, n)
+        size = self.base[None] * np.exp(self.logs)[:, None]
+        H, W = frame.shape[:2]
+        self.pos = np.clip(self.pos, 0, (W - 1, H - 1))
+        # The likelihood map over the region the windows can reach.
+        margin = size.max(0)
+        x0, y0 = np.maximum(np.floor(self.pos.min(0) - margin), 0).astype(int)
+        x1, y1 = np.minimum(np.ceil(self.pos.max(0) + margin), (W, H)).astype(int)
+        gray = cv2.cvtColor(frame, cv2.COLOR_RGB2GRAY)
+        L = self._likelihood(frame[y0:y1, x0:x1], gray[y0:y1, x0:x1],
+                             self.prev_gray[y0:y1, x0:x1])
+        self.prev_gray = gray
+        local, rho = mean_shift(L, self.pos - (x0, y0), size, p.mean_shift_iterations)
+        self.pos = local + (x0, y0)
+        self.vel = self.pos - before
+        weights = np.exp(-p.likelihood_sharpness * (1 - rho))
+        weights /= weights.sum()
+        self.estimate = weights @ self.pos
+        self.size = weights @ size
+        lost = bool(rho.max() < p.lost_below)
+        keep = systematic_resample(weights, rng)
+        self.pos, self.vel, self.logs = self.pos[keep], self.vel[keep], self.logs[keep]
+        return self._result(lost)
+
+    def _likelihood(self, rgb: np.ndarray, gray: np.ndarray, prev: np.ndarray) -> np.ndarray:
+        skin = self.model.backproject(np.ascontiguousarray(rgb)).astype(np.float32) / 255.0
+        moving = cv2.absdiff(gray, prev) > self.p.motion_threshold
+        moving = cv2.dilate(moving.astype(np.uint8), np.ones((5, 5), np.uint8))
+        f = self.p.motion_floor
+        return skin * (f + (1 - f) * moving.astype(np.float32))
+
+    def _result(self, lost: bool) -> TrackResult:
+        c = self.estimate
+        w, h = self.size
+        return TrackResult((float(c[0]), float(c[1])),
+                           (float(c[0] - w / 2), float(c[1] - h / 2), float(w), float(h)),
+                           self.pos.astype(np.float32), np.zeros(len(self.pos), np.int8), lost)
+
+
+def systematic_resample(weights: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """Indices of a systematic resampling of normalised ``weights`` (one uniform draw)."""
+    n = len(weights)
+    positions = (rng.random() + np.arange(n)) / n
+    return np.minimum(np.searchsorted(np.cumsum(weights), positions), n - 1)

@@ -1,0 +1,46 @@
+"""Validation of tracker parameters: frozen dataclasses whose fields declare their ranges.
+
+A field's metadata ``range=(lo, hi)`` (inclusive) or ``choices=(...)`` is checked by
+:func:`check` from ``__post_init__``; the error names the parameter, the allowed range and the
+value given, as norfair's constructors do.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+
+def rng_field(lo: float, hi: float, default: Any, doc: str = "") -> Any:
+    return dataclasses.field(default=default, metadata={"range": (lo, hi), "doc": doc})
+
+
+def choice_field(default: str, *choices: str) -> Any:
+    return dataclasses.field(default=default, metadata={"choices": (default, *choices)})
+
+
+def check(params: Any) -> None:
+    """Raise ``ValueError`` for the first field of ``params`` outside its declared range."""
+    name = type(params).__name__
+    for f in dataclasses.fields(params):
+        value = getattr(params, f.name)
+        if "range" in f.metadata:
+            lo, hi = f.metadata["range"]
+            ok = isinstance(value, int | float) and not isinstance(value, bool) \
+                and math.isfinite(value) and lo <= value <= hi
+            if not ok:
+                raise ValueError(f"{name}.{f.name} must be in [{lo}, {hi}], got {value!r}")
+        if "choices" in f.metadata and value not in f.metadata["choices"]:
+            raise ValueError(f"{name}.{f.name} must be one of "
+                             f"{', '.join(f.metadata['choices'])}; got {value!r}")
+
+
+def build(cls: type, params: dict[str, Any]) -> Any:
+    """``cls(**params)`` with unknown names reported as a ``ValueError`` listing the known ones."""
+    known = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(params) - known)
+    if unknown:
+        raise ValueError(f"{cls.__name__} has no parameter {unknown[0]!r}; "
+                         f"parameters: {', '.join(sorted(known))}")
+    return cls(**params)
