@@ -18,8 +18,8 @@ from typing import Any
 from handsim.config import bounded, build, one_of
 from handsim.errors import ScenarioError
 
-#: Average wrist speed while moving, [m/s]. Slow: a hand drifting past the face in 1-3 s, the
-#: paper's slow videos; quick: a sweeping wave or a fast point, 0.8-2 m/s as the issue sets.
+#: Peak hand speed of each movement [m/s]. Slow: a hand drifting past the face in 1-3 s, the
+#: paper's slow videos; quick: a sweeping wave or a fast point (a brisk wave peaks near 2 m/s).
 SPEED_BANDS_MPS = {"slow": (0.10, 0.30), "quick": (0.80, 2.00)}
 
 POSTURES = ("open", "spread", "relaxed", "fist", "point", "pinch", "thumb_up")

@@ -1,9 +1,10 @@
 """Where the hand goes: hand-centre paths, hand roll, posture schedules and head sway.
 
 Paths are waypoints joined by minimum-jerk segments (Flash & Hogan 1985: the speed profile of a
-human reaching movement), each at an average speed drawn from the scenario's speed band, with
-holds between them. Everything is sampled once per physics sub-step, for the whole clip, from the
-environment's ``rng``. Positions are metres in the hand plane, relative to the face centre
+human reaching movement), each reaching a peak speed drawn from the scenario's speed band (a
+minimum-jerk move peaks at 1.875 times its average speed), with holds between them.
+Everything is sampled once per physics sub-step, for the whole clip, from the environment's
+``rng``. Positions are metres in the hand plane, relative to the face centre
 projected into that plane (x to the image's right, y up).
 """
 
@@ -30,6 +31,10 @@ ROLL_PERIOD_S = (3.7, 1.3)
 #: Head sway (breathing, posture): amplitude [m] in x and y, frequency band [Hz].
 SWAY_AMPLITUDE_M = (0.004, 0.003)
 SWAY_HZ = (0.12, 0.45)
+
+
+#: Peak over average speed of a minimum-jerk move: s'(1/2) = 30/16.
+MIN_JERK_PEAK = 1.875
 
 
 def min_jerk(tau: np.ndarray) -> np.ndarray:
@@ -75,7 +80,7 @@ def hand_path(motion: Motion, n_samples: int, dt: float, rng: np.random.Generato
     for p, q in zip(pts[:-1], pts[1:], strict=True):
         starts.append(p)
         ends.append(q)
-        durations.append(float(np.hypot(*(q - p))) / rng.uniform(lo, hi))
+        durations.append(MIN_JERK_PEAK * float(np.hypot(*(q - p))) / rng.uniform(lo, hi))
         starts.append(q)
         ends.append(q)
         durations.append(rng.uniform(*pause))

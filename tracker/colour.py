@@ -133,13 +133,26 @@ class HueSatModel:
         return cv2.bitwise_and(bp, valid)
 
 
-def learn_hue_sat(frame: np.ndarray, box) -> HueSatModel:
-    """Hue-saturation histogram of the elliptical core of ``box``, normalised to 255."""
-    x0, y0, x1, y1 = _int_box(box, frame.shape)
-    hsv = cv2.cvtColor(np.ascontiguousarray(frame[y0:y1, x0:x1]), cv2.COLOR_RGB2HSV)
-    core = (elliptical_prior(x1 - x0, y1 - y0) >= PRIOR_FOREGROUND).astype(np.uint8)
+def _hs_hist(rgb: np.ndarray, mask: np.ndarray | None) -> np.ndarray:
+    hsv = cv2.cvtColor(np.ascontiguousarray(rgb), cv2.COLOR_RGB2HSV)
     valid = cv2.inRange(hsv, (0, HS_MIN_SAT, HS_MIN_VAL), (180, 255, 255))
-    hist = cv2.calcHist([hsv], [0, 1], cv2.bitwise_and(core, valid), list(HS_BINS),
-                        [0, 180, 0, 256])
-    cv2.normalize(hist, hist, 0, 255, cv2.NORM_MINMAX)
-    return HueSatModel(hist)
+    if mask is not None:
+        valid = cv2.bitwise_and(valid, mask)
+    return cv2.calcHist([hsv], [0, 1], valid, list(HS_BINS), [0, 180, 0, 256])
+
+
+def learn_hue_sat(frame: np.ndarray, box) -> HueSatModel:
+    """Hue-saturation ratio histogram f / (f + b) of ``box``, scaled to 255.
+
+    f from the elliptical core of the box, b from HandVu's background strips (each normalised
+    by its total), so that colours common around the hand back-project low.
+    """
+    x0, y0, x1, y1 = _int_box(box, frame.shape)
+    core = (elliptical_prior(x1 - x0, y1 - y0) >= PRIOR_FOREGROUND).astype(np.uint8)
+    f = _hs_hist(frame[y0:y1, x0:x1], core)
+    b = sum((_hs_hist(frame[y:d, x:c], None) for x, y, c, d in background_strips(box,
+                                                                                 frame.shape)),
+            start=np.zeros_like(f))
+    fn, bn = f / max(float(f.sum()), 1.0), b / max(float(b.sum()), 1.0)
+    ratio = np.divide(fn, fn + bn, out=np.zeros_like(fn), where=(fn + bn) > 0)
+    return HueSatModel((ratio * 255).astype(np.float32))

@@ -111,10 +111,9 @@ class FlockTracker(Tracker):
 
     def _flock(self, points: np.ndarray, ok: np.ndarray, frame: np.ndarray) -> np.ndarray:
         """HandVu's flocking: trimmed-medoid centre, collisions, box centring."""
-        p = self.p
         w, h = self.size
         D = flock.distances(points)
-        centre = points[flock.trimmed_medoid(D)].astype(np.float64)
+        centre = points[flock.trimmed_medoid(D)].astype(np.float64)  # a copy, kept as it was
         pts = points.astype(np.float64)
         pts = self._relocate_collisions(pts, centre, frame)
         return flock.centre_in_box(pts, centre, (w / 2, h / 2))

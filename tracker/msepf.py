@@ -7,7 +7,9 @@ choice is a parameter:
   window (the start box's size times exp(log-scale)).
 * Dynamics: constant velocity, damped by ``velocity_damping``, with Gaussian noise of
   ``position_noise`` x (w + h) / 2 on the centre, ``velocity_noise`` x (w + h) / 2 on the
-  velocity and ``scale_noise`` on the log-scale.
+  velocity and ``scale_noise`` on the log-scale. The default scale noise is 0 (the window keeps
+  the start box's size): with mean-likelihood weights, a free scale shrinks onto the densest
+  part of the hand (the palm) and biases the estimate away from the fingers.
 * Likelihood map: the hue-saturation back-projection of the start box (skin colour, in [0, 1])
   fused with frame differencing, L = skin x (``motion_floor`` + (1 - motion_floor) x moving),
   where moving marks pixels whose grey level changed by more than ``motion_threshold``
@@ -41,7 +43,7 @@ class MSEPFParams:
     mean_shift_iterations: int = rng_field(0, 50, 3, "mean-shift steps per particle")
     position_noise: float = rng_field(0.0, 5.0, 0.15, "centre noise x (w + h) / 2")
     velocity_noise: float = rng_field(0.0, 5.0, 0.05, "velocity noise x (w + h) / 2")
-    scale_noise: float = rng_field(0.0, 1.0, 0.03, "log-scale noise per frame")
+    scale_noise: float = rng_field(0.0, 1.0, 0.0, "log-scale noise per frame (0: fixed size)")
     velocity_damping: float = rng_field(0.0, 1.0, 0.7, "velocity kept per frame")
     motion_floor: float = rng_field(0.0, 1.0, 0.5, "weight of still skin pixels")
     motion_threshold: float = rng_field(0.0, 255.0, 12.0, "grey-level change that is motion")
