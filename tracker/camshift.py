@@ -1,4 +1,10 @@
-"""CamShift (Bradski 1998) as OpenCV implements it, on the hue-saturation back-projection."""
+"""CamShift (Bradski 1998) as OpenCV implements it, on the hue-saturation back-projection.
+
+The back-projection (the cost of a frame) covers the window grown by ``search_factor``.
+``downsample`` k > 1 computes it on every k-th pixel only: 0.58 ms instead of 0.71 ms a frame
+at k = 2, but the coarser window changes CamShift's behaviour (on the quick suite its summed
+tracking length falls from 441 to 323 frames), so the default is OpenCV's full resolution.
+"""
 
 from __future__ import annotations
 
@@ -21,6 +27,7 @@ class CamShiftParams:
     search_factor: float = rng_field(1.0, 10.0, 2.0, "back-projection over window x this")
     lost_below: float = rng_field(0.0, 255.0, 16.0, "lost when the window's mean is less")
     min_size: float = rng_field(1.0, 1000.0, 6.0, "[px] lost when the window is narrower")
+    downsample: int = rng_field(1, 8, 1, "back-projection on every downsample-th pixel")
 
     def __post_init__(self) -> None:
         check(self)
@@ -45,20 +52,21 @@ class CamShift(Tracker):
     def _update(self, frame: np.ndarray) -> TrackResult:
         H, W = frame.shape[:2]
         x, y, w, h = self.window
-        f = self.p.search_factor
+        f, k = self.p.search_factor, self.p.downsample
         sx0, sy0 = max(int(x - (f - 1) * w / 2), 0), max(int(y - (f - 1) * h / 2), 0)
-        sx1, sy1 = min(int(x + w + (f - 1) * w / 2) + 1, W), min(int(y + h + (f - 1) * h / 2) + 1,
-                                                                  H)
-        bp = self.model.backproject(np.ascontiguousarray(frame[sy0:sy1, sx0:sx1]))
-        local = (x - sx0, y - sy0, w, h)
+        sx1 = min(int(x + w + (f - 1) * w / 2) + 1, W)
+        sy1 = min(int(y + h + (f - 1) * h / 2) + 1, H)
+        # Every k-th pixel: a colour histogram look-up needs no anti-aliasing.
+        bp = self.model.backproject(np.ascontiguousarray(frame[sy0:sy1:k, sx0:sx1:k]))
+        local = ((x - sx0) // k, (y - sy0) // k, max(w // k, 1), max(h // k, 1))
         crit = (cv2.TERM_CRITERIA_EPS | cv2.TERM_CRITERIA_COUNT, self.p.iterations,
-                self.p.epsilon)
+                self.p.epsilon / k)
         rect, (lx, ly, lw, lh) = cv2.CamShift(bp, local, crit)
-        self.window = (lx + sx0, ly + sy0, lw, lh)
-        self.centre = (rect[0][0] + sx0, rect[0][1] + sy0)
+        self.window = (lx * k + sx0, ly * k + sy0, lw * k, lh * k)
+        self.centre = ((rect[0][0] + 0.5) * k - 0.5 + sx0, (rect[0][1] + 0.5) * k - 0.5 + sy0)
         inside = bp[ly:ly + lh, lx:lx + lw]
-        lost = (min(lw, lh) < self.p.min_size or inside.size == 0
-                or float(inside.mean()) < self.p.lost_below)
+        lost = (min(lw, lh) * k < self.p.min_size or inside.size == 0
+                or cv2.mean(inside)[0] < self.p.lost_below)
         return self._result(bool(lost))
 
     def _result(self, lost: bool) -> TrackResult:

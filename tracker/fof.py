@@ -114,14 +114,14 @@ class FlockTracker(Tracker):
         w, h = self.size
         D = flock.distances(points)
         centre = points[flock.trimmed_medoid(D)].astype(np.float64)  # a copy, kept as it was
-        pts = points.astype(np.float64)
-        pts = self._relocate_collisions(pts, centre, frame)
+        pts = self._relocate_collisions(points.astype(np.float64), centre, frame, D)
         return flock.centre_in_box(pts, centre, (w / 2, h / 2))
 
-    def _relocate_collisions(self, pts: np.ndarray, centre: np.ndarray, frame: np.ndarray
-                             ) -> np.ndarray:
+    def _relocate_collisions(self, pts: np.ndarray, centre: np.ndarray, frame: np.ndarray,
+                             D: np.ndarray | None = None) -> np.ndarray:
         """Collision rule (eq. 8): one feature of each pair closer than xi_col is relocated."""
-        for i in flock.colliding(flock.distances(pts), self.p.xi_col):
+        D = flock.distances(pts) if D is None else D
+        for i in flock.colliding(D, self.p.xi_col):
             pts = flock.place_randomly(pts, int(i), centre, self.size,
                                        lambda c: self.colour.prob_at(frame, c), self.p.xi_col,
                                        self.rng, frame.shape[:2])

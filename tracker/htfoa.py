@@ -100,11 +100,13 @@ class HTFOA(FlockTracker):
             if 2 <= a.sum() <= len(pts) - 2:
                 self._start_split(a, pts)
                 return self._sub_flocks(pts, frame)
-        pts = self._relocate_collisions(pts, pts[mf].copy(), frame)
-        # Relocation moved features, perhaps MF itself: the stray rule needs fresh medoids.
-        D = flock.distances(pts)
-        mf = flock.medoid(D)
-        mf_nby = flock.neighbourhood_medoids(D, flock.neighbour_sets(D, self.xi_nby, p.n_nby))
+        if len(flock.colliding(D, p.xi_col)):
+            pts = self._relocate_collisions(pts, pts[mf].copy(), frame, D)
+            # Relocation moved features, perhaps MF itself: the stray rule needs fresh medoids.
+            D = flock.distances(pts)
+            mf = flock.medoid(D)
+            nb = flock.neighbour_sets(D, self.xi_nby, p.n_nby)
+            mf_nby = flock.neighbourhood_medoids(D, nb)
         stray = flock.strays(D, mf, mf_nby, self.xi_cen, self.xi_nby)
         pts[stray] = flock.pull(pts[stray], pts[mf_nby[stray]], self.xi_nby)
         return pts
