@@ -60,6 +60,7 @@ class HandTrackingEnv(gym.Env):
       point, pinch, thumb_up).
     - `hand_velocity` (float64 (2,), px/frame): change of `hand_centroid` since the last frame.
     - `on_hand` (bool): whether the action just scored was on the hand (False at reset).
+    - `light_gain` (float): the exposure gain of the light in this frame (1 = nominal).
     - `scenario` (str) and `type` (str): the scenario's name and its Table 1 type id.
     `env.unwrapped.ground_truth()` returns the current frame's hand mask ((480, 640) bool) and
     label image ((480, 640) uint8: 0 background, 1 hand, 2 arm skin, 3 face and neck skin,
@@ -145,6 +146,12 @@ class HandTrackingEnv(gym.Env):
         return (gt.full_mask(self._truth, self._frame.shape[:2]),
                 self._renderer.label_image(self._layer))
 
+    def hand_contains(self, points: np.ndarray) -> np.ndarray:
+        """(N,) bool: which (N, 2) points [px] fall on a hand pixel of the current frame."""
+        if self._scene is None:
+            raise HandsimError("call reset() before hand_contains()")
+        return np.array([gt.on_hand(self._truth, p) for p in np.asarray(points, float)], bool)
+
     # -- internals ------------------------------------------------------------------------------
     def _observe(self) -> np.ndarray:
         velocity = self._wrist_velocity_px()
@@ -186,6 +193,7 @@ class HandTrackingEnv(gym.Env):
             "posture": self._scene.posture,
             "hand_velocity": np.asarray(velocity, dtype=np.float64).copy(),
             "on_hand": bool(on_hand),
+            "light_gain": float(self._scene.lighting.gain[self._scene.frame]),
             "scenario": self.scenario.name,
             "type": self.scenario.type,
         }
