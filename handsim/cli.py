@@ -1,7 +1,8 @@
 """``handtrack``: the project's one command.
 
 Subcommands: ``bench`` (every tracker on a suite, scored as the paper's Table 2), ``sweep`` (one
-parameter over values, the paper's Figure 3), ``render`` (a scenario to video, truth CSV and
+parameter over values, the paper's Figure 3), ``track`` (a camera, video or folder, live),
+``score`` (a tracker on an annotated clip), ``render`` (a scenario to video, truth CSV and
 contact sheet) and ``list`` (the shipped scenarios). User mistakes print one line and exit with
 status 2, without a traceback.
 """
@@ -28,7 +29,9 @@ def _render(args: argparse.Namespace) -> int:
     with tqdm(total=env.scenario.frames, unit="frame", desc=env.scenario.name,
               disable=None) as bar:
         summary = render_clip(env, seed, Path(args.out), Path(args.truth),
-                              Path(args.preview) if args.preview else None, bar.update)
+                              Path(args.preview) if args.preview else None, bar.update,
+                              Path(args.frames) if args.frames else None,
+                              Path(args.masks) if args.masks else None)
     print(f"{env.scenario.name} (type {env.scenario.type}, seed {seed}): {summary['frames']} "
           f"frames, hand over the face in {summary['over_face_frames']}; wrote {args.out}, "
           f"{args.truth}" + (f", {args.preview}" if args.preview else ""))
@@ -105,6 +108,52 @@ def _sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def _track(args: argparse.Namespace) -> int:
+    from tracker.live import parse_init, track
+    from tracker.sources import SourceError
+
+    try:
+        init = parse_init(args.init)
+        view = None
+        if args.view:
+            from tracker.view import ViewServer
+
+            try:
+                view = ViewServer(args.host, args.port)
+            except OSError as exc:
+                raise HandsimError(f"cannot serve the view on {args.host}:{args.port}: "
+                                   f"{exc.strerror}; try --port") from None
+            print(f"live view: {view.url}", flush=True)
+        try:
+            summary = track(args.source, Path(args.out), args.tracker, init,
+                            Path(args.video) if args.video else None, view,
+                            announce=lambda s: print(s, flush=True))
+        finally:
+            if view is not None:
+                view.close()
+    except (SourceError, ValueError) as exc:
+        raise HandsimError(str(exc)) from None
+    print(summary.line())
+    return 0
+
+
+def _score(args: argparse.Namespace) -> int:
+    import json
+
+    from handsim.scoring_clip import score_clip
+
+    run = score_clip(args.video, Path(args.truth), args.tracker,
+                     Path(args.masks) if args.masks else None)
+    if args.json:
+        print(json.dumps(run))
+    else:
+        for key in ("sequence", "tracker", "frames", "start", "tracked_frames",
+                    "on_hand_fraction", "precision_20px", "mean_center_error_px",
+                    "ms_per_frame", "lost_at", "lost_cause"):
+            print(f"{key:22s} {run[key]}")
+    return 0
+
+
 def _list(args: argparse.Namespace) -> int:
     from handsim.scenario import load_scenario, scenario_names
 
@@ -135,12 +184,31 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--out", default="results", help="output folder (default: ./results)")
     w.add_argument("--resume", action="store_true", help="keep the runs already in --out")
     w.set_defaults(func=_sweep)
+    t = sub.add_parser("track", help="track a camera, a video or a folder of images")
+    t.add_argument("--source", required=True, help="0, /dev/video0, clip.mp4 or frames_dir/")
+    t.add_argument("--tracker", default="htfoa", choices=("htfoa", "fof", "msepf", "camshift"))
+    t.add_argument("--init", default="auto", help="x,y,w,h or auto (hold a hand in the box)")
+    t.add_argument("--out", required=True, help="trajectory CSV, written as it goes")
+    t.add_argument("--video", default=None, help="also write an annotated video (.mp4)")
+    t.add_argument("--view", action="store_true", help="serve a live view over HTTP")
+    t.add_argument("--host", default="127.0.0.1", help="view address (default: loopback)")
+    t.add_argument("--port", type=int, default=8765, help="view port (default: 8765)")
+    t.set_defaults(func=_track)
+    s = sub.add_parser("score", help="score a tracker on an annotated clip")
+    s.add_argument("--video", required=True, help="clip.mp4 or frames_dir/")
+    s.add_argument("--truth", required=True, help="truth.csv (ours) or groundtruth_rect.txt")
+    s.add_argument("--masks", default=None, help="hand masks from handtrack render --masks")
+    s.add_argument("--tracker", default="htfoa", choices=("htfoa", "fof", "msepf", "camshift"))
+    s.add_argument("--json", action="store_true", help="print the metrics as one JSON line")
+    s.set_defaults(func=_score)
     r = sub.add_parser("render", help="render a scenario to a video with ground truth")
     r.add_argument("scenario", help="a shipped name (quick/001, table1/011-3) or a .toml path")
     r.add_argument("--seed", type=int, default=None, help="episode seed (default: the file's)")
     r.add_argument("--out", required=True, help="output video (.mp4)")
     r.add_argument("--truth", required=True, help="output ground truth (.csv)")
     r.add_argument("--preview", default=None, help="output contact sheet (.png)")
+    r.add_argument("--frames", default=None, help="also write lossless PNG frames to a folder")
+    r.add_argument("--masks", default=None, help="also write the hand masks (.npz), for score")
     r.set_defaults(func=_render)
     ls = sub.add_parser("list", help="list the shipped scenarios")
     ls.add_argument("--suite", choices=("quick", "table1", "extra"), default=None)

@@ -35,7 +35,8 @@ def truth_row(frame: int, info: dict) -> list[str]:
     c, b, vis = info["hand_centroid"], info["hand_bbox"], info["hand_visible_fraction"]
     if vis <= 0 or not np.all(np.isfinite(c)):
         return [str(frame), "", "", "", "", "", "", "0"]
-    return [str(frame), f"{c[0]:.2f}", f"{c[1]:.2f}", *(str(int(v)) for v in b), f"{vis:.3f}"]
+    # Six significant digits: a fraction just under 1 must not print as 1 (fully visible).
+    return [str(frame), f"{c[0]:.2f}", f"{c[1]:.2f}", *(str(int(v)) for v in b), f"{vis:.6g}"]
 
 
 def contact_sheet(frames: list[tuple[int, np.ndarray]]) -> np.ndarray:
@@ -61,16 +62,23 @@ def sheet_frames(n_frames: int) -> set[int]:
 
 
 def render_clip(env, seed: int, out: Path, truth: Path, preview: Path | None,
-                progress: Callable[[int], None] | None = None) -> dict:
+                progress: Callable[[int], None] | None = None, frames_dir: Path | None = None,
+                masks: Path | None = None) -> dict:
     """Roll ``env`` through its scenario, writing video, truth CSV and optional contact sheet.
+
+    ``frames_dir`` also receives every frame as a lossless PNG (``000000.png`` ...) and
+    ``masks`` the hand masks (:func:`handsim.scoring_clip.save_masks`), for exact scoring.
 
     The action each step is the previous frame's true centroid (or the image centre), so the
     clip is the scenario's, whatever tracker may later watch it.
     """
     scenario = env.unwrapped.scenario
-    for p in (truth, preview):
+    for p in (truth, preview, masks, frames_dir):
         if p is not None and not p.parent.exists():
             raise HandsimError(f"cannot write {p}: folder {p.parent} does not exist")
+    if frames_dir is not None:
+        frames_dir.mkdir(exist_ok=True)
+    hand_masks = []
     writer = open_video(out, scenario.camera.fps, (env.observation_space.shape[1],
                                                    env.observation_space.shape[0]))
     shown, picked = sheet_frames(scenario.frames), []
@@ -85,7 +93,12 @@ def render_clip(env, seed: int, out: Path, truth: Path, preview: Path | None,
                     c = info["hand_centroid"]
                     action = c if np.all(np.isfinite(c)) else np.array([320.0, 240.0])
                     obs, _, _, _, info = env.step(action.astype(np.float32))
-                writer.write(cv2.cvtColor(obs, cv2.COLOR_RGB2BGR))
+                bgr = cv2.cvtColor(obs, cv2.COLOR_RGB2BGR)
+                writer.write(bgr)
+                if frames_dir is not None:
+                    cv2.imwrite(str(frames_dir / f"{frame:06d}.png"), bgr)
+                if masks is not None:
+                    hand_masks.append(env.unwrapped.ground_truth()[0])
                 rows.writerow(truth_row(frame, info))
                 fh.flush()
                 over_face += info["over_face"]
@@ -95,6 +108,10 @@ def render_clip(env, seed: int, out: Path, truth: Path, preview: Path | None,
                     progress(1)
     finally:
         writer.release()
+    if masks is not None:
+        from handsim.scoring_clip import save_masks
+
+        save_masks(masks, hand_masks)
     if preview is not None:
         if not cv2.imwrite(str(preview), cv2.cvtColor(contact_sheet(picked), cv2.COLOR_RGB2BGR)):
             raise HandsimError(f"cannot write contact sheet {preview}: use a .png name")
