@@ -107,7 +107,7 @@ def test_sigint_leaves_a_complete_csv(rendered, tmp_path):
                              str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True)
     deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and (not out.exists() or len(_rows(out)) < 20):
+    while time.monotonic() < deadline and (not out.exists() or len(_rows(out)) < 21):
         time.sleep(0.05)
     proc.send_signal(signal.SIGINT)
     stdout, stderr = proc.communicate(timeout=60)
