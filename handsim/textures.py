@@ -9,9 +9,11 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-#: Skin detail: low-frequency blotches (sigma [px], relative amplitude) and pores.
+#: Skin detail: low-frequency blotches (sigma [px], relative amplitude) and pores. The pore
+#: amplitude is calibrated on the shared webcam frames: inside the hand (eroded 7 px) their
+#: Laplacian has a standard deviation of 45 grey levels; 0.03 gives 47 here (0.045 gave 57).
 SKIN_BLOTCH = (6.0, 0.025)
-SKIN_PORE = (0.7, 0.045)
+SKIN_PORE = (0.7, 0.03)
 SKIN_REDNESS = 0.012
 
 
