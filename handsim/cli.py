@@ -164,29 +164,46 @@ def _list(args: argparse.Namespace) -> int:
     return 0
 
 
+def _positive(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a whole number >= 1, got {text!r}")
+    return value
+
+
+def _run_options(p: argparse.ArgumentParser) -> None:
+    """The options bench and sweep share."""
+    p.add_argument("--suite", default="quick", help="quick, table1, extra, or a folder of .toml")
+    p.add_argument("--jobs", type=_positive, default=None, help="processes (default: all cores)")
+    p.add_argument("--out", default="results", help="output folder (default: ./results)")
+    p.add_argument("--resume", action="store_true", help="keep the runs already in --out")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="handtrack", description=__doc__.splitlines()[0])
+    import tracker
+
+    tracker_names = tracker.names()
+    parser = argparse.ArgumentParser(
+        prog="handtrack", description="Score hand trackers on simulated webcam clips (bench, "
+        "sweep), track a camera or a video (track, score), render scenarios (render, list).")
     sub = parser.add_subparsers(dest="command", required=True)
     b = sub.add_parser("bench", help="score trackers on a suite (the paper's Table 2)")
-    b.add_argument("--suite", default="quick", help="quick, table1, extra, or a folder of .toml")
-    b.add_argument("--trackers", default="htfoa,fof,msepf,camshift",
+    b.add_argument("--trackers", default=",".join(tracker_names),
                    help="comma-separated tracker names")
-    b.add_argument("--jobs", type=int, default=None, help="processes (default: all cores)")
-    b.add_argument("--out", default="results", help="output folder (default: ./results)")
-    b.add_argument("--resume", action="store_true", help="keep the runs already in --out")
+    _run_options(b)
     b.set_defaults(func=_bench)
     w = sub.add_parser("sweep", help="one tracker parameter over values (the paper's Figure 3)")
     w.add_argument("tracker", help="a tracker name, such as htfoa")
     w.add_argument("param", help="a parameter of that tracker, such as n_nby")
     w.add_argument("values", help="comma-separated values, such as 5,10,15,20,25")
-    w.add_argument("--suite", default="quick", help="quick, table1, extra, or a folder of .toml")
-    w.add_argument("--jobs", type=int, default=None, help="processes (default: all cores)")
-    w.add_argument("--out", default="results", help="output folder (default: ./results)")
-    w.add_argument("--resume", action="store_true", help="keep the runs already in --out")
+    _run_options(w)
     w.set_defaults(func=_sweep)
     t = sub.add_parser("track", help="track a camera, a video or a folder of images")
     t.add_argument("--source", required=True, help="0, /dev/video0, clip.mp4 or frames_dir/")
-    t.add_argument("--tracker", default="htfoa", choices=("htfoa", "fof", "msepf", "camshift"))
+    t.add_argument("--tracker", default="htfoa", choices=tracker_names)
     t.add_argument("--init", default="auto", help="x,y,w,h or auto (hold a hand in the box)")
     t.add_argument("--out", required=True, help="trajectory CSV, written as it goes")
     t.add_argument("--video", default=None, help="also write an annotated video (.mp4)")
@@ -198,7 +215,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--video", required=True, help="clip.mp4 or frames_dir/")
     s.add_argument("--truth", required=True, help="truth.csv (ours) or groundtruth_rect.txt")
     s.add_argument("--masks", default=None, help="hand masks from handtrack render --masks")
-    s.add_argument("--tracker", default="htfoa", choices=("htfoa", "fof", "msepf", "camshift"))
+    s.add_argument("--tracker", default="htfoa", choices=tracker_names)
     s.add_argument("--json", action="store_true", help="print the metrics as one JSON line")
     s.set_defaults(func=_score)
     r = sub.add_parser("render", help="render a scenario to a video with ground truth")

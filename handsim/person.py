@@ -92,9 +92,11 @@ def draw_head(person: Person, tone: np.ndarray, s: float, light: np.ndarray,
     def at(points):  # face-relative px to sprite px
         return np.asarray(points) + (ox, oy)
 
-    if long_hair:  # hair falling behind the face to the shoulders
-        fill(rgba, label, at([[-1.3 * a, -0.2 * b], [-1.35 * a, 2.3 * b], [1.35 * a, 2.3 * b],
-                              [1.3 * a, -0.2 * b]]), hair * 0.8, CLOTHING)
+    if long_hair:  # falling behind the face to the shoulders, on both sides of the neck
+        side = np.array([[1.02, -0.7], [1.3, 0.2], [1.38, 1.2], [1.32, 1.95], [1.12, 2.25],
+                         [0.62, 2.1], [0.5, 0.95]])
+        outline = np.vstack([side * (-a, b), (side * (a, b))[::-1]])
+        fill(rgba, label, at(outline), hair * 0.8, CLOTHING)
     for side in (-1, 1):  # ears
         fill(rgba, label, at(ellipse_points(side * 0.97 * a, 0.02 * b, 0.17 * a, 0.3 * b)),
              face_tone * 0.93, skin_value)
