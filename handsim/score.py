@@ -20,7 +20,7 @@ CURVE_PX = np.arange(0, 51, 2.0)
 #: or a lighting change of more than LIGHT_CHANGE within CAUSE_WINDOW frames before the loss.
 QUICK_PX_PER_FRAME = 15.0
 CAUSE_WINDOW = 15
-LIGHT_CHANGE = 0.05
+LIGHT_CHANGE, LIGHT_BLOCK = 0.05, 6
 
 
 def start_frame(visible: np.ndarray) -> int | None:
@@ -74,8 +74,11 @@ def loss_cause(frame: int, visible: np.ndarray, over_face: np.ndarray, speed: np
         causes.append("quick_motion")
     if len(set(posture[lo:frame + 1])) > 1:
         causes.append("posture_change")
-    window = light[lo:frame + 1]
-    if np.ptp(window) > LIGHT_CHANGE * np.mean(window):
+    # Light before and at the loss, each averaged over LIGHT_BLOCK frames so that flicker
+    # (a 10 Hz beat: a period of 3 frames) does not count as a change.
+    before = np.mean(light[lo:lo + LIGHT_BLOCK])
+    at = np.mean(light[max(frame + 1 - LIGHT_BLOCK, 0):frame + 1])
+    if abs(at - before) > LIGHT_CHANGE * max(before, 1e-9):
         causes.append("lighting_change")
     return "+".join(causes) or "other"
 

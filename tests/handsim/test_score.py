@@ -72,3 +72,9 @@ def test_loss_causes_name_what_was_happening():
     assert r["lost_at"] == 30
     assert r["lost_cause"] == "quick_motion+posture_change+lighting_change"
     assert len(_run([1] * n)["precision_curve"]) == len(score.CURVE_PX)
+
+
+def test_flicker_is_not_a_lighting_change():
+    flicker = 1 + 0.04 * np.sin(2 * np.pi * 10 * np.arange(40) / 30)  # a 10 Hz beat, +/- 4 %
+    r = _run([1] * 30 + [0] * 10, light=flicker)
+    assert r["lost_cause"] == "other"
