@@ -2,8 +2,9 @@
 
 One CSV row per frame, ``frame,t_ms,cx,cy,x,y,w,h,lost,n_points``, flushed as it is written so
 that an interrupted run keeps every row it produced. ``t_ms`` is the frame's time: wall clock
-since the first frame for a camera, frame number / fps for files. While the tracker waits for
-a hand (``init="auto"``) the position fields are empty and ``lost`` is 1.
+since the first frame for a camera, frame number / fps for files. With a live view, files play
+at their own frame rate (without one they run as fast as the tracker goes). While the tracker
+waits for a hand (``init="auto"``) the position fields are empty and ``lost`` is 1.
 """
 
 from __future__ import annotations
@@ -120,6 +121,10 @@ def _loop(src, t, out: Path, auto, start_box, writer, view) -> Summary:
                             writer.write(cv2.cvtColor(img, cv2.COLOR_RGB2BGR))
                         if view is not None:
                             view.publish(img)
+                            if src.kind != "camera":  # play files at their own pace
+                                lag = frames / src.fps - (time.perf_counter() - t0)
+                                if lag > 0:
+                                    time.sleep(lag)
             except KeyboardInterrupt:
                 interrupted = True
     finally:
