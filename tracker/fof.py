@@ -74,7 +74,7 @@ class FlockTracker(Tracker):
         points = self._fill(keep, score, (x0, y0, x1, y1), frame.shape[:2])
         self.points = klt.refine(gray, points)
         self._init_groups()
-        self._store_prev(gray_frame=frame)
+        self._store_prev(frame)
         return self._result(False)
 
     def _fill(self, points, score, box, shape) -> np.ndarray:
@@ -98,7 +98,7 @@ class FlockTracker(Tracker):
     # -- per frame -----------------------------------------------------------------------
     def _update(self, frame: np.ndarray) -> TrackResult:
         x0, y0, x1, y1 = self.roi
-        curr = cv2.cvtColor(np.ascontiguousarray(frame[y0:y1, x0:x1]), cv2.COLOR_RGB2GRAY)
+        curr = cv2.cvtColor(frame[y0:y1, x0:x1], cv2.COLOR_RGB2GRAY)
         new, ok = klt.track(self.prev, curr, self.points, (x0, y0), self.lk)
         if ok.sum() < self.p.min_features:
             self.points = new
@@ -106,7 +106,7 @@ class FlockTracker(Tracker):
         H, W = frame.shape[:2]
         self.points = np.clip(self._flock(new, ok, frame), 0, (W - 1, H - 1)).astype(np.float32)
         self._relearn(frame)
-        self._store_prev(gray_frame=frame)
+        self._store_prev(frame)
         return self._result(False)
 
     def _flock(self, points: np.ndarray, ok: np.ndarray, frame: np.ndarray) -> np.ndarray:
@@ -137,14 +137,13 @@ class FlockTracker(Tracker):
         self.colour = colour.learn_colour(frame, box_around(c, w, h))
         self.frames_since_learn = 0
 
-    def _store_prev(self, gray_frame: np.ndarray) -> None:
+    def _store_prev(self, frame: np.ndarray) -> None:
         """Keep the grey crop the next frame's flow starts from (its region is known now)."""
         w, h = self.size
         search = box_around(self._centroid(), 2 * w, 2 * h)  # HandVu: centre +/- box size
-        self.roi = klt.roi(self.points, search, self.lk.win, gray_frame.shape)
+        self.roi = klt.roi(self.points, search, self.lk.win, frame.shape)
         x0, y0, x1, y1 = self.roi
-        self.prev = cv2.cvtColor(np.ascontiguousarray(gray_frame[y0:y1, x0:x1]),
-                                 cv2.COLOR_RGB2GRAY)
+        self.prev = cv2.cvtColor(frame[y0:y1, x0:x1], cv2.COLOR_RGB2GRAY)
 
     def _centroid(self) -> np.ndarray:
         return self.points.mean(axis=0).astype(np.float64)
