@@ -3,11 +3,12 @@
     python benchmarks/tracker_speed.py [--json] [--scenario quick/001] [--repeats 5]
 
 Every tracker runs over the same handsim clip (rendered once, >= 300 frames), from the true
-hand box of the first frame, ``--repeats`` times; the figure is the median of the per-run
-means. A tracker that reports itself lost is started again from the true box of that frame
-(start included in the time), so that every frame is a frame of real tracking work. The
-floor, measured in the same run: one ``cv2.calcOpticalFlowPyrLK`` call per frame for 50
-points with HandVu's settings on the full grey frames (conversion not counted). With ``--json``
+hand box of the first frame, ``--repeats`` times, all trackers and the floor taking turns
+frame by frame; the figure is the median of the per-run means. A tracker that reports itself
+lost is started again from the true box of that frame (start included in the time), so that
+every frame is a frame of real tracking work. The floor, measured in the same runs: one
+``cv2.calcOpticalFlowPyrLK`` call per frame for 50 points with HandVu's settings on the full
+grey frames (conversion not counted). With ``--json``
 the last line is ``{"ms_per_frame": {...}, "lk_floor_ms": ...}``.
 """
 
@@ -39,27 +40,34 @@ def clip(scenario: str) -> tuple[list[np.ndarray], list[tuple[int, ...]]]:
     return frames, boxes
 
 
-def run_tracker(name: str, frames: list[np.ndarray], boxes) -> float:
-    t = tracker.make(name)
-    t.init(frames[0], boxes[0])
-    start = time.perf_counter()
-    for f, box in zip(frames[1:], boxes[1:], strict=True):
-        if t.update(f).lost and box is not None:
-            t.init(f, box)
-    return (time.perf_counter() - start) / (len(frames) - 1) * 1e3
+def run_lockstep(names: list[str], frames: list[np.ndarray], boxes) -> dict[str, float]:
+    """Mean ms per frame of each tracker, all stepping through the clip together.
 
-
-def lk_floor(frames: list[np.ndarray], box) -> float:
+    Frame by frame, every tracker (and the LK floor) takes its turn, so that the machine's
+    bursts of load fall on all of them alike and their ratios hold.
+    """
+    trackers = {n: tracker.make(n) for n in names}
+    for t in trackers.values():
+        t.init(frames[0], boxes[0])
+    spent = dict.fromkeys([*names, "lk_floor"], 0.0)
     lk = LKSettings()
-    grays = [cv2.cvtColor(f, cv2.COLOR_RGB2GRAY) for f in frames]
-    x, y, w, h = box
-    rng = np.random.default_rng(0)
-    pts = (rng.uniform((x, y), (x + w, y + h), (50, 2))).astype(np.float32).reshape(-1, 1, 2)
-    start = time.perf_counter()
-    for a, b in zip(grays[:-1], grays[1:], strict=True):
-        cv2.calcOpticalFlowPyrLK(a, b, pts, None, winSize=(lk.win, lk.win), maxLevel=lk.levels,
-                                 criteria=lk.criteria)
-    return (time.perf_counter() - start) / (len(grays) - 1) * 1e3
+    x, y, w, h = boxes[0]
+    pts = np.random.default_rng(0).uniform((x, y), (x + w, y + h), (50, 2))
+    pts = pts.astype(np.float32).reshape(-1, 1, 2)
+    prev = cv2.cvtColor(frames[0], cv2.COLOR_RGB2GRAY)
+    for f, box in zip(frames[1:], boxes[1:], strict=True):
+        gray = cv2.cvtColor(f, cv2.COLOR_RGB2GRAY)
+        start = time.perf_counter()
+        cv2.calcOpticalFlowPyrLK(prev, gray, pts, None, winSize=(lk.win, lk.win),
+                                 maxLevel=lk.levels, criteria=lk.criteria)
+        spent["lk_floor"] += time.perf_counter() - start
+        prev = gray
+        for n, t in trackers.items():
+            start = time.perf_counter()
+            if t.update(f).lost and box is not None:
+                t.init(f, box)
+            spent[n] += time.perf_counter() - start
+    return {n: v / (len(frames) - 1) * 1e3 for n, v in spent.items()}
 
 
 def main() -> None:
@@ -69,19 +77,16 @@ def main() -> None:
     p.add_argument("--repeats", type=int, default=5)
     a = p.parse_args()
     frames, boxes = clip(a.scenario)
-    runs: dict[str, list[float]] = {n: [] for n in tracker.names()}
-    floor = []
-    for _ in range(a.repeats):  # interleaved, so machine noise hits every tracker alike
-        floor.append(lk_floor(frames, boxes[0]))
-        for name in runs:
-            runs[name].append(run_tracker(name, frames, boxes))
-    med = {n: statistics.median(v) for n, v in runs.items()}
-    lk = statistics.median(floor)
+    names = tracker.names()
+    runs = [run_lockstep(names, frames, boxes) for _ in range(a.repeats)]
+    med = {n: statistics.median(r[n] for r in runs) for n in names}
+    lk = statistics.median(r["lk_floor"] for r in runs)
+    ratio = statistics.median(r["htfoa"] / r["fof"] for r in runs)
     print(f"{a.scenario}: {len(frames)} frames of 640x480, median of {a.repeats} runs")
     for n, v in med.items():
         print(f"{n:9s} {v:6.2f} ms/frame  ({v / lk:4.2f}x the LK floor)")
     print(f"LK floor  {lk:6.2f} ms/frame  (one calcOpticalFlowPyrLK, 50 points, full frame)")
-    print(f"HTFOA / FoF = {med['htfoa'] / med['fof']:.2f}")
+    print(f"HTFOA / FoF = {ratio:.2f} (median of the per-run ratios)")
     if a.json:
         print(json.dumps({"ms_per_frame": {n: round(v, 3) for n, v in med.items()},
                           "lk_floor_ms": round(lk, 3)}))
