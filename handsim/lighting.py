@@ -44,10 +44,14 @@ class LightingTimeline:
                      * (1 + lighting.drift * drift) * (1 + lighting.flicker * flicker))
         self.temperature_k = lighting.temperature_k + (k1 - lighting.temperature_k) * ramp
         self._levels = np.arange(256, dtype=np.float64) / 255.0
+        self._white: dict[float, np.ndarray] = {}
 
     def gains(self, frame: int) -> np.ndarray:
         """(3,) RGB multipliers of frame ``frame``."""
-        return self.gain[frame] * white_balance_gains(float(self.temperature_k[frame]))
+        k = float(self.temperature_k[frame])
+        if k not in self._white:  # one value for most clips: the light's colour is constant
+            self._white[k] = white_balance_gains(k)
+        return self.gain[frame] * self._white[k]
 
     def lut(self, frame: int) -> np.ndarray:
         """(1, 256, 3) uint8 table for ``cv2.LUT`` on an RGB frame."""

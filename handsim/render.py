@@ -227,39 +227,46 @@ class Renderer:
         c = self.colours
 
         def cap(a, b, width, colour, value):
+            """A capsule from a to b; a, b: (colour-canvas, label-canvas) fixed-point points."""
             t = max(1, int(round(width)))
-            p, q = tuple(_fix(a - corigin)), tuple(_fix(b - corigin))
-            cv2.line(rgb, p, q, colour, t, cv2.LINE_AA, SHIFT)
-            cv2.line(alpha, p, q, 255, t, cv2.LINE_AA, SHIFT)
-            cv2.line(label, tuple(_fix(a - origin)), tuple(_fix(b - origin)), value, t,
-                     cv2.LINE_8, SHIFT)
+            cv2.line(rgb, a[0], b[0], colour, t, cv2.LINE_AA, SHIFT)
+            cv2.line(alpha, a[0], b[0], 255, t, cv2.LINE_AA, SHIFT)
+            cv2.line(label, a[1], b[1], value, t, cv2.LINE_8, SHIFT)
+
+        def fixed(points):  # both canvases' fixed-point coordinates, as nested int tuples
+            return [tuple(map(tuple, _fix(points - o).reshape(-1, 2).tolist()))
+                    for o in (corigin, origin)]
 
         # Arm: the upper arm from the shoulder, then the forearm, tapered to the wrist.
         arm_w = UPPER_ARM_WIDTH_M * s
         sh, el, wr = px["shoulder"], px["elbow"], px["wrist"]
+        fc, fl = fixed(np.vstack([sh, el, sh + 0.5 * (el - sh)]))
+        sh_f, el_f, cut_f = ((fc[i], fl[i]) for i in range(3))
         if self.sleeves == "short":
-            cut = sh + 0.5 * (el - sh)
-            cap(cut, el, arm_w, c["forearm"], ARM_SKIN)
+            cap(cut_f, el_f, arm_w, c["forearm"], ARM_SKIN)
             self._forearm((rgb, alpha, label), el, wr, (corigin, origin), L * s, c["forearm"],
                           ARM_SKIN)
-            cap(sh, cut, arm_w * 1.15, c["sleeve"], CLOTHING)
+            cap(sh_f, cut_f, arm_w * 1.15, c["sleeve"], CLOTHING)
         else:
-            cap(sh, el, arm_w * 1.15, c["sleeve"], CLOTHING)
+            cap(sh_f, el_f, arm_w * 1.15, c["sleeve"], CLOTHING)
             self._forearm((rgb, alpha, label), el, wr, (corigin, origin), L * s * 1.12,
                           c["sleeve"], CLOTHING)
         # Hand: palm, fingers, thumb (in front of the palm when it crosses it).
         cv2.fillPoly(rgb, [_fix(px["palm"] - corigin)], c["palm"], cv2.LINE_AA, SHIFT)
         cv2.fillPoly(alpha, [_fix(px["palm"] - corigin)], 255, cv2.LINE_AA, SHIFT)
         cv2.fillPoly(label, [_fix(px["palm"] - origin)], HAND, cv2.LINE_8, SHIFT)
+        fc, fl = fixed(px["fingers"])
+        back = pose.finger_flexion > math.pi / 2
         for f in range(4):
-            pts = px["fingers"][f]
             for p in range(3):
+                i = 4 * f + p
                 width = FINGER_WIDTHS[f] * L * s * (1 - 0.08 * p)
-                back = pose.finger_flexion[f, p] > math.pi / 2
-                cap(pts[p], pts[p + 1], width, c["back"] if back else c["palm"], HAND)
-        th = px["thumb"]
+                cap((fc[i], fl[i]), (fc[i + 1], fl[i + 1]), width,
+                    c["back"] if back[f, p] else c["palm"], HAND)
+        tc, tl = fixed(px["thumb"])
         for p in range(3):
-            cap(th[p], th[p + 1], THUMB_WIDTH * L * s * (1 - 0.08 * p), c["palm"], HAND)
+            cap((tc[p], tl[p]), (tc[p + 1], tl[p + 1]), THUMB_WIDTH * L * s * (1 - 0.08 * p),
+                c["palm"], HAND)
         self._details(rgb, pose, px, corigin, L * s)
         light = shade8(alpha, self.light, HEIGHT_SIGMA * FINGER_WIDTHS[1] * L * s, self.shading,
                        scale=SHADING_SCALE)
@@ -338,7 +345,7 @@ class Renderer:
         crop = tile[y0:y0 + h, x0:x0 + w]
         if crop.shape[:2] != (h, w):  # a layer larger than the tile: repeat the tile
             crop = np.pad(crop, ((0, h - crop.shape[0]), (0, w - crop.shape[1])), mode="wrap")
-        return np.ascontiguousarray(crop)
+        return crop
 
 
 def _fix(points: np.ndarray) -> np.ndarray:
@@ -393,7 +400,7 @@ def _composite_clipped(frame: np.ndarray, rgb: np.ndarray, alpha: np.ndarray,
     X1, Y1 = min(x0 + w, frame.shape[1]), min(y0 + h, frame.shape[0])
     if X1 > X0 and Y1 > Y0:
         src = np.s_[Y0 - y0:Y1 - y0, X0 - x0:X1 - x0]
-        person.composite(frame[Y0:Y1, X0:X1], rgb[src], np.ascontiguousarray(alpha[src]))
+        person.composite(frame[Y0:Y1, X0:X1], rgb[src], alpha[src])
 
 
 __all__ = ["Renderer", "LayerTruth", "HAND", "ARM_SKIN", "FACE_SKIN", "OTHER_SKIN", "CLOTHING"]

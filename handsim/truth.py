@@ -41,25 +41,24 @@ def hand_truth(layer: LayerTruth, behind: Callable[[int, int, int, int], np.ndar
     """Hand truth from the moving layer; ``behind(x0, y0, x1, y1)`` gives the labels under it."""
     H, W = frame_shape
     ox, oy = layer.origin
-    hand = layer.label == HAND
-    total = int(np.count_nonzero(hand))
-    h, w = hand.shape
+    hand8 = cv2.compare(layer.label, HAND, cv2.CMP_EQ)  # 255 on the hand, as uint8 for cv2
+    total = cv2.countNonZero(hand8)
+    h, w = hand8.shape
     X0, Y0, X1, Y1 = max(ox, 0), max(oy, 0), min(ox + w, W), min(oy + h, H)
-    if X1 <= X0 or Y1 <= Y0:
-        crop = np.zeros((0, 0), bool)
-    else:
-        crop = hand[Y0 - oy:Y1 - oy, X0 - ox:X1 - ox]
-    visible = int(np.count_nonzero(crop))
+    crop8 = (hand8[Y0 - oy:Y1 - oy, X0 - ox:X1 - ox] if X1 > X0 and Y1 > Y0
+             else np.zeros((0, 0), np.uint8))
+    visible = cv2.countNonZero(crop8) if crop8.size else 0
     if visible == 0:
         return HandTruth((float("nan"),) * 2, (0, 0, 0, 0), 0.0, False, (X0, Y0),
                          np.zeros((0, 0), bool))
-    m = cv2.moments(crop.astype(np.uint8), binaryImage=True)
+    m = cv2.moments(crop8, binaryImage=True)
     cx, cy = m["m10"] / m["m00"] + X0, m["m01"] / m["m00"] + Y0
-    bx, by, bw, bh = cv2.boundingRect(crop.astype(np.uint8))
+    bx, by, bw, bh = cv2.boundingRect(crop8)
+    crop = crop8 > 0
     face = behind(X0, Y0, X1, Y1) == FACE_SKIN
     over = np.count_nonzero(face & crop) >= OVER_FACE_FRACTION * visible
     return HandTruth((float(cx), float(cy)), (bx + X0, by + Y0, bw, bh), visible / total,
-                     bool(over), (X0, Y0), crop.copy())
+                     bool(over), (X0, Y0), crop)
 
 
 def on_hand(truth: HandTruth, point: np.ndarray) -> bool:
