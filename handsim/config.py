@@ -53,7 +53,12 @@ def build(
                 raise ScenarioError(f"{where}: missing required key '{prefix}{name}'")
             continue
         kwargs[name] = _convert(hints[name], data[name], f.metadata, where, prefix + name)
-    return cls(**kwargs)
+    try:
+        return cls(**kwargs)
+    except ScenarioError as exc:  # a check across fields, in __post_init__: name the file
+        if str(exc).startswith(where):
+            raise
+        raise ScenarioError(f"{where}: {exc}") from None
 
 
 def _convert(tp: Any, value: Any, meta: Mapping[str, Any], where: str, key: str) -> Any:

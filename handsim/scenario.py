@@ -15,8 +15,11 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from handsim.config import bounded, build, one_of
 from handsim.errors import ScenarioError
+from handsim.skin import SKIN_LOCUS_G, SKIN_LOCUS_R, chromaticity, in_skin_locus
 
 #: Peak hand speed of each movement [m/s]. Slow: a hand drifting past the face in 1-3 s, the
 #: paper's slow videos; quick: a sweeping wave or a fast point (a brisk wave peaks near 2 m/s).
@@ -45,6 +48,15 @@ class Person:
     glasses: bool = False
     hand_length_m: float = field(default=0.185, metadata=bounded(0.14, 0.23))
     face_height_m: float = field(default=0.22, metadata=bounded(0.17, 0.27))
+
+    def __post_init__(self) -> None:
+        if not in_skin_locus(np.asarray(self.skin_rgb)):
+            r, g = chromaticity(np.asarray(self.skin_rgb))
+            raise ScenarioError(
+                f"person {self.name!r}: skin_rgb {list(self.skin_rgb)} is not a skin colour: its "
+                f"chromaticity r={r:.3f}, g={g:.3f} lies outside the skin locus "
+                f"(r {SKIN_LOCUS_R[0]}-{SKIN_LOCUS_R[1]}, g {SKIN_LOCUS_G[0]}-{SKIN_LOCUS_G[1]})"
+            )
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,4 @@
-"""The webcam's sensor and pipeline: noise, motion blur and compression.
+"""The webcam's sensor and pipeline: noise and compression (motion blur: :mod:`handsim.render`).
 
 Fresh Gaussian noise for a 640x480x3 frame costs 10-16 ms here, so the noise is drawn once per
 episode into a tile a little larger than the frame, slightly blurred and mixed across channels as
@@ -7,8 +7,6 @@ saturating ``cv2`` operations.
 """
 
 from __future__ import annotations
-
-import math
 
 import cv2
 import numpy as np
@@ -41,22 +39,6 @@ class NoiseTile:
         sl = np.s_[oy:oy + self.height, ox:ox + self.width]
         cv2.add(frame, self.pos[sl], dst=frame)
         cv2.subtract(frame, self.neg[sl], dst=frame)
-
-
-def motion_blur_kernel(dx: float, dy: float) -> np.ndarray | None:
-    """Normalised line kernel for a smear of (dx, dy) px during the exposure; None if < 1.5 px."""
-    length = math.hypot(dx, dy)
-    if length < 1.5:
-        return None
-    half = int(math.ceil(length / 2))
-    size = 2 * half + 1
-    kernel = np.zeros((size, size), np.float32)
-    a = (half - dx / 2, half - dy / 2)
-    b = (half + dx / 2, half + dy / 2)
-    shift = 4  # sub-pixel end points for cv2.line (coordinates scaled by 2**shift)
-    cv2.line(kernel, tuple(int(round(v * (1 << shift))) for v in a),
-             tuple(int(round(v * (1 << shift))) for v in b), 1.0, 1, cv2.LINE_AA, shift)
-    return kernel / kernel.sum()
 
 
 def jpeg(frame: np.ndarray, quality: int) -> np.ndarray:

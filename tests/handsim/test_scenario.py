@@ -51,6 +51,8 @@ BASE = 'frames = 20\nperson = "wei"\n'
     ('frames = 20\nperson = "nobody"\n', r"'person' must be one of .*wei"),
     ("frames = [\n", r"bad.toml: not valid TOML"),
     (BASE + "[scene]\nbackground = \"beach\"\n", r"'scene.background' must be 'office'"),
+    ('frames = 20\n[person]\nskin_rgb = [40, 200, 60]\n',
+     r"bad.toml: person 'inline': .* is not a skin colour.*skin locus"),
 ])
 def test_bad_scenario_files_name_the_file_the_key_and_the_range(tmp_path, text, message):
     with pytest.raises(ValueError, match=message):
