@@ -11,10 +11,10 @@ measurement and varies.
 from __future__ import annotations
 
 import json
+import multiprocessing
 import os
 import time
 from collections.abc import Callable, Mapping, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from multiprocessing import get_context
 from pathlib import Path
 
@@ -25,6 +25,7 @@ from handsim.errors import HandsimError
 from handsim.scenario import SUITES, load_scenario, scenario_names
 
 RESULTS = "results.json"
+POLL_S = 0.2  # [s] how often the main process looks up from waiting for workers
 
 
 def suite_scenarios(suite: str) -> list[str]:
@@ -108,9 +109,17 @@ def run_sequence(scenario: str, trackers: Sequence[str],
 
 
 def _worker_init() -> None:
+    import signal
+
     import cv2
 
     cv2.setNumThreads(1)  # one process per core: OpenCV's own threads would only contend
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the main process's to handle
+
+
+def _run_job(job: tuple) -> tuple[int, list[dict]]:
+    name, missing, frames, params = job
+    return frames, run_sequence(name, missing, params)
 
 
 def assemble(suite: str, trackers: Sequence[str], sequences: list[dict], runs: list[dict],
@@ -189,14 +198,27 @@ def bench(suite: str = "quick", trackers: Sequence[str] = ("htfoa", "fof", "msep
             if progress:
                 progress(frames)
     else:
-        ctx = get_context("spawn")
-        with ProcessPoolExecutor(jobs, mp_context=ctx, initializer=_worker_init) as pool:
-            # Longest first, so that the last sequence to finish is a short one.
-            futures = {pool.submit(run_sequence, name, missing, params): frames
-                       for name, missing, frames in sorted(todo, key=lambda t: -t[2])}
-            for fut in as_completed(futures):
-                runs += fut.result()
+        # Longest first, so that the last sequence to finish is a short one.
+        work = [(name, missing, frames, params)
+                for name, missing, frames in sorted(todo, key=lambda t: -t[2])]
+        pool = get_context("spawn").Pool(jobs, initializer=_worker_init)
+        try:
+            results = pool.imap_unordered(_run_job, work)
+            for _ in work:
+                while True:  # a wait with a timeout, so that Ctrl-C gets through at once
+                    try:
+                        frames, done_runs = results.next(timeout=POLL_S)
+                        break
+                    except multiprocessing.TimeoutError:
+                        continue
+                runs += done_runs
                 write_json(path, assemble(suite, trackers, sequences, runs, params))
                 if progress:
-                    progress(futures[fut])
+                    progress(frames)
+            pool.close()
+        except BaseException:  # Ctrl-C or a failed sequence: stop the workers now
+            pool.terminate()
+            raise
+        finally:
+            pool.join()
     return assemble(suite, trackers, sequences, runs, params)
