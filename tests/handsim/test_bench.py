@@ -104,3 +104,25 @@ def test_bad_suite_tracker_or_parameter_is_a_one_line_error(tmp_path, args, mess
     assert p.returncode == 2
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and message in lines[0] and "Traceback" not in p.stderr
+
+
+def test_ctrl_c_stops_a_parallel_bench_at_once_and_keeps_what_finished(suite, tmp_path):
+    out = tmp_path / "interrupted"
+    proc = subprocess.Popen([sys.executable, "-m", "handsim.cli", "bench", "--suite", str(suite),
+                             "--jobs", "2", "--out", str(out)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        path = out / "results.json"
+        if path.exists() and json.loads(path.read_text())["runs"]:
+            break
+        time.sleep(0.05)
+    sent = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    if proc.returncode == 0:  # it finished before the signal landed: nothing to check
+        return
+    assert proc.returncode == 130 and time.monotonic() - sent < 10
+    assert "interrupted" in err and "Traceback" not in err
+    saved = json.loads((out / "results.json").read_text())["runs"]
+    assert saved and len(saved) % len(TRACKERS) == 0  # whole sequences only
