@@ -107,6 +107,8 @@ def test_bad_suite_tracker_or_parameter_is_a_one_line_error(tmp_path, args, mess
 
 
 def test_ctrl_c_stops_a_parallel_bench_at_once_and_keeps_what_finished(suite, tmp_path):
+    for name in ("long1", "long2", "long3"):  # the work still running when the signal lands
+        (suite / f"{name}.toml").write_text('frames = 600\nseed = 9\nperson = "jun"\n')
     out = tmp_path / "interrupted"
     proc = subprocess.Popen([sys.executable, "-m", "handsim.cli", "bench", "--suite", str(suite),
                              "--jobs", "2", "--out", str(out)], stdout=subprocess.PIPE,
@@ -120,8 +122,6 @@ def test_ctrl_c_stops_a_parallel_bench_at_once_and_keeps_what_finished(suite, tm
     sent = time.monotonic()
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
-    if proc.returncode == 0:  # it finished before the signal landed: nothing to check
-        return
     assert proc.returncode == 130 and time.monotonic() - sent < 10
     assert "interrupted" in err and "Traceback" not in err
     saved = json.loads((out / "results.json").read_text())["runs"]
