@@ -1,8 +1,10 @@
-"""Shared fixtures: short scenarios so the suite stays fast."""
+"""Shared fixtures: short scenarios so the suite stays fast; interruptible subprocesses."""
 
 from __future__ import annotations
 
 import dataclasses
+import signal
+import subprocess
 
 import pytest
 
@@ -18,3 +20,23 @@ def short():
         return dataclasses.replace(s, frames=frames, **changes)
 
     return make
+
+
+def popen_interruptible(cmd: list[str], **kwargs) -> subprocess.Popen:
+    """Start ``cmd`` so that SIGINT reaches it as Ctrl-C would.
+
+    A test run started in the background by a non-interactive shell inherits SIGINT ignored,
+    and so would its children. A process that has a handler installed passes SIG_DFL on to
+    the programs it starts (handlers are not inherited across exec); the child's Python then
+    raises KeyboardInterrupt on SIGINT.
+    """
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        return subprocess.Popen(cmd, **kwargs)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+@pytest.fixture
+def interruptible():
+    return popen_interruptible

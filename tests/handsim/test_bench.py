@@ -106,13 +106,14 @@ def test_bad_suite_tracker_or_parameter_is_a_one_line_error(tmp_path, args, mess
     assert len(lines) == 1 and message in lines[0] and "Traceback" not in p.stderr
 
 
-def test_ctrl_c_stops_a_parallel_bench_at_once_and_keeps_what_finished(suite, tmp_path):
+def test_ctrl_c_stops_a_parallel_bench_at_once_and_keeps_what_finished(suite, tmp_path,
+                                                                     interruptible):
     for name in ("long1", "long2", "long3"):  # the work still running when the signal lands
         (suite / f"{name}.toml").write_text('frames = 600\nseed = 9\nperson = "jun"\n')
     out = tmp_path / "interrupted"
-    proc = subprocess.Popen([sys.executable, "-m", "handsim.cli", "bench", "--suite", str(suite),
-                             "--jobs", "2", "--out", str(out)], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+    proc = interruptible([sys.executable, "-m", "handsim.cli", "bench", "--suite", str(suite),
+                          "--jobs", "2", "--out", str(out)], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline:
         path = out / "results.json"

@@ -95,17 +95,16 @@ def test_the_view_server_answers_with_a_jpeg_frame():
         server.close()
 
 
-def test_sigint_leaves_a_complete_csv(rendered, tmp_path):
+def test_sigint_leaves_a_complete_csv(rendered, tmp_path, interruptible):
     frames = tmp_path / "long"
     frames.mkdir()
     src = sorted((rendered / "frames").glob("*.png"))
     for k in range(400):  # a long source: the clip looped
         (frames / f"{k:05d}.png").symlink_to(src[k % len(src)])
     out = tmp_path / "t.csv"
-    proc = subprocess.Popen([sys.executable, "-m", "handsim.cli", "track", "--source",
-                             str(frames), "--init", _first_box(rendered / "a.csv"), "--out",
-                             str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True)
+    proc = interruptible([sys.executable, "-m", "handsim.cli", "track", "--source", str(frames),
+                          "--init", _first_box(rendered / "a.csv"), "--out", str(out)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and (not out.exists() or len(_rows(out)) < 21):
         time.sleep(0.05)
