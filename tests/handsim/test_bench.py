@@ -53,18 +53,24 @@ def test_jobs_1_and_2_give_the_same_results(suite, tmp_path):
         assert key in run
 
 
+def _wait_for_runs(out, timeout=120.0) -> None:
+    """Until a running bench has saved its first finished sequence in ``out``."""
+    deadline = time.monotonic() + timeout
+    path = out / "results.json"
+    while time.monotonic() < deadline:
+        if path.exists() and json.loads(path.read_text())["runs"]:
+            return
+        time.sleep(0.05)
+    raise AssertionError(f"no run saved in {path} within {timeout} s")
+
+
 def test_a_killed_run_resumes_and_ends_with_the_same_results(suite, tmp_path):
     full = bench(str(suite), TRACKERS, jobs=1, out=tmp_path / "full")
     out = tmp_path / "killed"
     cmd = [sys.executable, "-m", "handsim.cli", "bench", "--suite", str(suite), "--jobs", "1",
            "--out", str(out)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline:
-        path = out / "results.json"
-        if path.exists() and json.loads(path.read_text())["runs"]:
-            break
-        time.sleep(0.05)
+    _wait_for_runs(out)
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     partial = json.loads((out / "results.json").read_text())
@@ -114,12 +120,7 @@ def test_ctrl_c_stops_a_parallel_bench_at_once_and_keeps_what_finished(suite, tm
     proc = interruptible([sys.executable, "-m", "handsim.cli", "bench", "--suite", str(suite),
                           "--jobs", "2", "--out", str(out)], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline:
-        path = out / "results.json"
-        if path.exists() and json.loads(path.read_text())["runs"]:
-            break
-        time.sleep(0.05)
+    _wait_for_runs(out)
     sent = time.monotonic()
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
