@@ -32,6 +32,14 @@ RIGHT_SHOULDER_M = (-0.165, 0.23)
 RIGHT_ARM_PIVOT_M = (-0.15, 0.36)
 FACE_HALF_W_RATIO = 0.34  # face width / face height
 SHIFT = 4  # sub-pixel bits for cv2 drawing
+#: Face skin's mid-scale unevenness (sigma [px], relative amplitude), and stubble (share of
+#: pixels, brightness kept). Calibrated on the shared webcam frames at 640 px width: a real
+#: face there has a Laplacian std of 41 and 23 corners per 1000 px (quality 0.01); the drawn
+#: face alone had 65 and 4.8, and has 68 and 8 with these (its eyes, brows and glasses dominate
+#: the Laplacian; the rest of the gap is JPEG blocking and hair the real frames have).
+FACE_UNEVENNESS = (2.0, 0.035)
+STUBBLE_DENSITY, STUBBLE_DARKEN = 0.2, 0.85
+RELIEF_STRENGTH = 0.7  # opacity of the folds' shadow at its darkest
 
 
 @dataclass(frozen=True)
@@ -115,11 +123,51 @@ def draw_head(person: Person, tone: np.ndarray, s: float, light: np.ndarray,
     if person.hair_style == "bun":
         fill(rgba, label, at(ellipse_points(0, -1.15 * b, 0.42 * a, 0.3 * b)), hair, CLOTHING)
     _features(rgba, person, tone, a, b, at, rng)
+    _structure(rgba, person, tone, a, b, at, rng)
     rgb = apply_shading(rgba[..., :3], face_alpha, light, sigma=0.45 * a, strength=0.35, scale=2)
-    textures.apply(rgb, textures.skin_detail(max(h, w), rng)[:h, :w])
     textures.apply(rgb, textures.fabric(h, w, rng, folds=0.25), label == CLOTHING)
-    rgba[..., :3] = cv2.GaussianBlur(rgb, (0, 0), 0.6)
+    rgb = cv2.GaussianBlur(rgb, (0, 0), 0.6)  # the lens: drawn edges are never sharper
+    # Skin detail after the lens blur, as on the hand; plus the face's own mid-scale unevenness.
+    textures.apply(rgb, textures.skin_detail(max(h, w), rng)[:h, :w])
+    uneven = 1 + FACE_UNEVENNESS[1] * textures.smooth_noise((h, w), FACE_UNEVENNESS[0], rng)
+    textures.apply(rgb, textures.to_multiplier(uneven), label == skin_value)
+    rgba[..., :3] = rgb
     return Sprite(rgba, label, (int(round(ox)), int(round(oy))))
+
+
+def _structure(rgba, person: Person, tone, a, b, at, rng) -> None:
+    """The soft relief a real face shows a webcam: folds, shadows, stubble.
+
+    Nasolabial folds, shadows under the eyes, the philtrum and the chin crease, each a soft
+    darker stroke; for men, stubble over the jaw and the upper lip. Without
+    them the face is smooth skin around high-contrast eyes and brows, with a fifth of the
+    corners of a real face (see ``FACE_UNEVENNESS``).
+    """
+    shade = skin.region(tone, "shadow") * 1.55
+    strokes = [
+        [[side * 0.2 * a, 0.3 * b], [side * 0.33 * a, 0.45 * b], [side * 0.36 * a, 0.6 * b]]
+        for side in (-1, 1)
+    ]
+    for side in (-1, 1):
+        strokes.append(ellipse_points(side * 0.42 * a, 0.03 * b, 0.22 * a, 0.07 * b, n=12,
+                                      t0=0.15 * math.pi, t1=0.85 * math.pi))
+    strokes += [[[0, 0.4 * b], [0, 0.5 * b]],
+                [[-0.2 * a, 0.78 * b], [0, 0.75 * b], [0.2 * a, 0.78 * b]]]
+    relief = np.zeros_like(rgba)
+    for line in strokes:
+        stroke(relief, at(line), shade, max(2.0, 0.05 * b))
+    # Soft: blurred to about a tenth of the face's half-width before it is laid on the skin.
+    relief = cv2.GaussianBlur(relief, (0, 0), max(1.0, 0.08 * a))
+    weight = relief[..., 3:4].astype(np.float32) / 255 * RELIEF_STRENGTH
+    rgb = rgba[..., :3].astype(np.float32)
+    rgba[..., :3] = (rgb * (1 - weight) + relief[..., :3] * weight).astype(np.uint8)
+    if person.sex == "male":
+        outline = face_outline(a, b)
+        lower = np.vstack([outline[outline[:, 1] > 0.25 * b], [[0.0, 0.4 * b]]])
+        mask = np.zeros(rgba.shape[:2], np.uint8)
+        cv2.fillPoly(mask, [_pts(at(lower))], 255, cv2.LINE_AA, SHIFT)
+        dots = (rng.random(mask.shape) < STUBBLE_DENSITY) & (mask > 0)
+        rgba[dots, :3] = (rgba[dots, :3] * STUBBLE_DARKEN).astype(np.uint8)
 
 
 def _features(rgba, person: Person, tone, a, b, at, rng) -> None:

@@ -17,7 +17,7 @@ SKIN_PORE = (0.7, 0.03)
 SKIN_REDNESS = 0.012
 
 
-def _noise(shape: tuple[int, ...], sigma: float, rng: np.random.Generator) -> np.ndarray:
+def smooth_noise(shape: tuple[int, ...], sigma: float, rng: np.random.Generator) -> np.ndarray:
     """Gaussian-smoothed noise with unit standard deviation."""
     n = cv2.GaussianBlur(rng.normal(0, 1, shape).astype(np.float32), (0, 0), sigma)
     return n / max(float(n.std()), 1e-6)
@@ -33,19 +33,19 @@ def skin_detail(size: int, rng: np.random.Generator, colour: bool = True) -> np.
 
     With ``colour=False``, (size, size) luminance only: cheaper to apply every frame.
     """
-    luma = (1 + SKIN_BLOTCH[1] * _noise((size, size), SKIN_BLOTCH[0], rng)
-            + SKIN_PORE[1] * _noise((size, size), SKIN_PORE[0], rng))
+    luma = (1 + SKIN_BLOTCH[1] * smooth_noise((size, size), SKIN_BLOTCH[0], rng)
+            + SKIN_PORE[1] * smooth_noise((size, size), SKIN_PORE[0], rng))
     if not colour:
         return to_multiplier(luma)
-    red = SKIN_REDNESS * _noise((size, size), 10.0, rng)
+    red = SKIN_REDNESS * smooth_noise((size, size), 10.0, rng)
     m = np.stack([luma * (1 + red), luma * (1 - red / 2), luma * (1 - red / 2)], -1)
     return to_multiplier(m)
 
 
 def fabric(height: int, width: int, rng: np.random.Generator, folds: float = 0.12) -> np.ndarray:
     """(h, w) fabric multiplier: fine weave plus soft folds."""
-    weave = 0.05 * _noise((height, width), 0.6, rng)
-    fold = folds * _noise((height, width), 18.0, rng)
+    weave = 0.05 * smooth_noise((height, width), 0.6, rng)
+    fold = folds * smooth_noise((height, width), 18.0, rng)
     return to_multiplier(1 + weave + fold)
 
 
