@@ -104,12 +104,12 @@ class HandTrackingEnv(gym.Env):
     def step(self, action):
         if self._scene is None:
             raise HandsimError("call reset() before step()")
-        point = self._check_action(action)
-        hit = gt.on_hand(self._truth, point)
-        self._last_action = point
         if self._scene.frame >= self._scene.last_frame:
             raise HandsimError(f"the episode ended at frame {self._scene.last_frame}; "
                                "call reset() to start again")
+        point = self._check_action(action)
+        hit = gt.on_hand(self._truth, point)
+        self._last_action = point
         before = np.array(self._truth.centroid)
         self._scene.advance()
         obs = self._observe()
