@@ -18,16 +18,19 @@ from handsim.errors import HandsimError
 EXIT_USER_ERROR = 2
 
 
-def _render(args: argparse.Namespace) -> int:
+def _progress(total: int, desc: str):
     from tqdm import tqdm
 
+    return tqdm(total=total, unit="frame", desc=desc, disable=None, smoothing=0.1)
+
+
+def _render(args: argparse.Namespace) -> int:
     from handsim.env import HandTrackingEnv
     from handsim.video import render_clip
 
     env = HandTrackingEnv(scenario=args.scenario)
     seed = env.scenario.seed if args.seed is None else args.seed
-    with tqdm(total=env.scenario.frames, unit="frame", desc=env.scenario.name,
-              disable=None) as bar:
+    with _progress(env.scenario.frames, env.scenario.name) as bar:
         summary = render_clip(env, seed, Path(args.out), Path(args.truth),
                               Path(args.preview) if args.preview else None, bar.update,
                               Path(args.frames) if args.frames else None,
@@ -36,12 +39,6 @@ def _render(args: argparse.Namespace) -> int:
           f"frames, hand over the face in {summary['over_face_frames']}; wrote {args.out}, "
           f"{args.truth}" + (f", {args.preview}" if args.preview else ""))
     return 0
-
-
-def _progress(total: int, desc: str):
-    from tqdm import tqdm
-
-    return tqdm(total=total, unit="frame", desc=desc, disable=None, smoothing=0.1)
 
 
 def _suite_frames(suite: str) -> int:

@@ -183,16 +183,9 @@ class Renderer:
                                                                    ix0 - hx0:ix1 - hx0]
         return out
 
-    def background_label(self, head_offset: tuple[int, int]) -> np.ndarray:
-        """(H, W) uint8 labels of the static layers with the head at ``head_offset``."""
-        sl, _, head_label = self._head_roi(head_offset)
-        label = self.base_label.copy()
-        label[sl] = head_label
-        return label
-
     def label_image(self, truth: LayerTruth) -> np.ndarray:
         """(H, W) uint8 labels of the whole frame (see :mod:`handsim.truth`)."""
-        label = self.background_label(truth.head_offset)
+        label = self.background_crop(truth.head_offset, 0, 0, self.width, self.height)
         ox, oy = truth.origin
         h, w = truth.label.shape
         X0, Y0 = max(ox, 0), max(oy, 0)
@@ -252,8 +245,9 @@ class Renderer:
             self._forearm((rgb, alpha, label), el, wr, (corigin, origin), L * s * 1.12,
                           c["sleeve"], CLOTHING)
         # Hand: palm, fingers, thumb (in front of the palm when it crosses it).
-        cv2.fillPoly(rgb, [_fix(px["palm"] - corigin)], c["palm"], cv2.LINE_AA, SHIFT)
-        cv2.fillPoly(alpha, [_fix(px["palm"] - corigin)], 255, cv2.LINE_AA, SHIFT)
+        palm = _fix(px["palm"] - corigin)
+        cv2.fillPoly(rgb, [palm], c["palm"], cv2.LINE_AA, SHIFT)
+        cv2.fillPoly(alpha, [palm], 255, cv2.LINE_AA, SHIFT)
         cv2.fillPoly(label, [_fix(px["palm"] - origin)], HAND, cv2.LINE_8, SHIFT)
         fc, fl = fixed(px["fingers"])
         back = pose.finger_flexion > math.pi / 2

@@ -24,11 +24,27 @@ def save_masks(path: Path, masks: list[np.ndarray]) -> None:
     np.savez_compressed(path, bits=np.packbits(stack, axis=-1), shape=np.array(stack.shape))
 
 
-def load_masks(path: Path) -> np.ndarray:
+class PackedMasks:
+    """Masks as saved, bit-packed along x: one pixel is looked up without unpacking them all
+    (a 1000-frame clip would unpack to 300 MB)."""
+
+    def __init__(self, bits: np.ndarray, shape: tuple[int, int, int]) -> None:
+        self.bits = bits
+        self.shape = shape
+
+    def __len__(self) -> int:
+        return self.shape[0]
+
+    def contains(self, k: int, x: int, y: int) -> bool:
+        """Whether pixel (x, y) of frame ``k`` is on the hand (False outside the frame)."""
+        h, w = self.shape[1:]
+        return bool(0 <= x < w and 0 <= y < h and self.bits[k, y, x >> 3] >> (7 - (x & 7)) & 1)
+
+
+def load_masks(path: Path) -> PackedMasks:
     try:
         with np.load(path) as data:
-            n, h, w = data["shape"]
-            return np.unpackbits(data["bits"], axis=-1, count=int(w)).astype(bool)
+            return PackedMasks(data["bits"], tuple(int(v) for v in data["shape"]))
     except (OSError, KeyError, ValueError):
         raise HandsimError(f"cannot read masks {path}: write them with handtrack render "
                            "--masks") from None
@@ -92,8 +108,6 @@ def _on_target(c: np.ndarray, k: int, truth, masks) -> bool:
     if not np.all(np.isfinite(c)):
         return False
     if masks is not None:
-        h, w = masks.shape[1:]
-        x, y = int(np.floor(c[0])), int(np.floor(c[1]))
-        return bool(0 <= x < w and 0 <= y < h and masks[k, y, x])
+        return masks.contains(k, int(np.floor(c[0])), int(np.floor(c[1])))
     x, y, w, h = truth.box[k]
     return bool(np.isfinite(x) and x <= c[0] < x + w and y <= c[1] < y + h)

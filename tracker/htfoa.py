@@ -167,6 +167,6 @@ class HTFOA(FlockTracker):
         return int(np.count_nonzero(self.groups == 1) > np.count_nonzero(self.groups == 0))
 
     def _centroid(self) -> np.ndarray:
-        if getattr(self, "split", False) and all(self.tracks):
+        if self.split and all(self.tracks):
             return self.points[self.groups == self._hand_group()].mean(axis=0).astype(np.float64)
         return super()._centroid()

@@ -78,3 +78,16 @@ def test_flicker_is_not_a_lighting_change():
     flicker = 1 + 0.04 * np.sin(2 * np.pi * 10 * np.arange(40) / 30)  # a 10 Hz beat, +/- 4 %
     r = _run([1] * 30 + [0] * 10, light=flicker)
     assert r["lost_cause"] == "other"
+
+
+def test_saved_masks_are_looked_up_pixel_by_pixel_as_saved(tmp_path):
+    from handsim.scoring_clip import load_masks, save_masks
+
+    masks = np.random.default_rng(0).random((3, 37, 53)) < 0.4  # a width not a multiple of 8
+    save_masks(tmp_path / "m.npz", list(masks))
+    packed = load_masks(tmp_path / "m.npz")
+    assert len(packed) == 3
+    got = np.array([[[packed.contains(k, x, y) for x in range(53)] for y in range(37)]
+                    for k in range(3)])
+    assert np.array_equal(got, masks)
+    assert not packed.contains(0, -1, 0) and not packed.contains(0, 53, 0)

@@ -65,7 +65,8 @@ def test_the_hand_occludes_the_face_when_over_face(short):
             continue
         seen += 1
         mask, label = env.unwrapped.ground_truth()
-        behind = env.unwrapped._renderer.background_label(env.unwrapped._layer.head_offset)
+        behind = env.unwrapped._renderer.background_crop(env.unwrapped._layer.head_offset,
+                                                         0, 0, 640, 480)
         covered = mask & (behind == FACE_SKIN)
         assert covered.sum() >= 0.1 * mask.sum()
         assert (label[covered] == HAND).all()  # the hand, not the face, is seen there
