@@ -2,6 +2,10 @@
 
 ``import handsim`` registers ``handsim/HandTracking-v0``; ``gymnasium.make(
 "handsim:handsim/HandTracking-v0", scenario="quick/001")`` works in any process.
+
+Layers, each importing only those before it: ``world`` (what is simulated), ``render`` (how it
+looks, and the truth drawn with it), the entry points ``env`` and ``cli``, and ``eval`` (scoring,
+bench, reports, file formats), which ``cli`` uses. ``errors`` is shared by all.
 """
 
 from __future__ import annotations
@@ -19,4 +23,14 @@ def _register_envs() -> None:
 
 _register_envs()
 
-__all__ = ["ENV_ID"]
+
+def __getattr__(name: str):
+    # ``handsim.HandTrackingEnv`` without importing the renderer at ``import handsim``.
+    if name == "HandTrackingEnv":
+        from handsim.env import HandTrackingEnv
+
+        return HandTrackingEnv
+    raise AttributeError(f"module 'handsim' has no attribute {name!r}")
+
+
+__all__ = ["ENV_ID", "HandTrackingEnv"]

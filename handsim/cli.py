@@ -26,7 +26,7 @@ def _progress(total: int, desc: str):
 
 def _render(args: argparse.Namespace) -> int:
     from handsim.env import HandTrackingEnv
-    from handsim.video import render_clip
+    from handsim.eval.clip import render_clip
 
     env = HandTrackingEnv(scenario=args.scenario)
     seed = env.scenario.seed if args.seed is None else args.seed
@@ -42,8 +42,8 @@ def _render(args: argparse.Namespace) -> int:
 
 
 def _suite_frames(suite: str) -> int:
-    from handsim.bench import suite_scenarios
-    from handsim.scenario import load_scenario
+    from handsim.eval.bench import suite_scenarios
+    from handsim.world.scenario import load_scenario
 
     return sum(load_scenario(n).frames for n in suite_scenarios(suite))
 
@@ -51,8 +51,8 @@ def _suite_frames(suite: str) -> int:
 def _bench(args: argparse.Namespace) -> int:
     import time
 
-    from handsim import report
-    from handsim.bench import bench
+    from handsim.eval import report
+    from handsim.eval.bench import bench
 
     out = Path(args.out)
     trackers = [t.strip() for t in args.trackers.split(",") if t.strip()]
@@ -81,8 +81,8 @@ def _value(text: str):
 def _sweep(args: argparse.Namespace) -> int:
     import json
 
-    from handsim import report
-    from handsim.bench import bench, check_trackers
+    from handsim.eval import report
+    from handsim.eval.bench import bench, check_trackers
 
     values = [_value(v.strip()) for v in args.values.split(",") if v.strip()]
     if not values:
@@ -106,14 +106,14 @@ def _sweep(args: argparse.Namespace) -> int:
 
 
 def _track(args: argparse.Namespace) -> int:
-    from tracker.live import parse_init, track
-    from tracker.sources import SourceError
+    from tracker.live.loop import parse_init, track
+    from tracker.live.sources import SourceError
 
     try:
         init = parse_init(args.init)
         view = None
         if args.view:
-            from tracker.view import ViewServer
+            from tracker.live.view import ViewServer
 
             try:
                 view = ViewServer(args.host, args.port)
@@ -137,7 +137,7 @@ def _track(args: argparse.Namespace) -> int:
 def _score(args: argparse.Namespace) -> int:
     import json
 
-    from handsim.scoring_clip import score_clip
+    from handsim.eval.clip_score import score_clip
 
     run = score_clip(args.video, Path(args.truth), args.tracker,
                      Path(args.masks) if args.masks else None)
@@ -152,7 +152,7 @@ def _score(args: argparse.Namespace) -> int:
 
 
 def _list(args: argparse.Namespace) -> int:
-    from handsim.scenario import load_scenario, scenario_names
+    from handsim.world.scenario import load_scenario, scenario_names
 
     for name in scenario_names(args.suite):
         s = load_scenario(name)

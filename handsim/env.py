@@ -11,12 +11,12 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from handsim import truth as gt
-from handsim.camera import FRAME_H, FRAME_W
 from handsim.errors import HandsimError
-from handsim.render import Renderer
-from handsim.scenario import Scenario, load_scenario
-from handsim.scene import Scene
+from handsim.render import truth as gt
+from handsim.render.renderer import Renderer
+from handsim.world.camera import FRAME_H, FRAME_W
+from handsim.world.scenario import Scenario, load_scenario
+from handsim.world.scene import Scene
 
 DEFAULT_SCENARIO = "quick/001"
 
@@ -68,7 +68,7 @@ class HandTrackingEnv(gym.Env):
 
     ## Arguments
     - `scenario`: a shipped name (`quick/001`, `table1/011-3`, `extra/low_light`), a path to a
-      TOML file, or a :class:`handsim.scenario.Scenario`. Default `quick/001`.
+      TOML file, or a :class:`handsim.world.scenario.Scenario`. Default `quick/001`.
     - `render_mode`: `None` or `"rgb_array"` (the frame with the ground truth and the last
       action drawn over it).
 

@@ -8,7 +8,7 @@ import subprocess
 
 import pytest
 
-from handsim.scenario import load_scenario
+from handsim.world.scenario import load_scenario
 
 
 @pytest.fixture

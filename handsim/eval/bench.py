@@ -1,0 +1,224 @@
+"""The bench: every tracker on every sequence of a suite, scored, in parallel, resumable.
+
+A sequence is rendered once and all requested trackers run on its frames in lockstep (the
+simulator costs more than a tracker), so the unit of work is a sequence; its (sequence,
+tracker) runs are written to ``results.json`` as soon as it finishes, atomically, and
+``resume`` skips the pairs already there. Scores depend only on the scenario files, their
+seeds and the trackers' parameters, never on the number of processes; ``ms_per_frame`` is a
+measurement and varies.
+"""
+
+from __future__ import annotations
+
+import json
+import multiprocessing
+import os
+import time
+from collections.abc import Callable, Mapping, Sequence
+from multiprocessing import get_context
+from pathlib import Path
+
+import numpy as np
+
+from handsim.errors import HandsimError
+from handsim.eval import paper, score
+from handsim.world.scenario import SUITES, load_scenario, scenario_names
+
+RESULTS = "results.json"
+POLL_S = 0.2  # [s] how often the main process looks up from waiting for workers
+
+
+def suite_scenarios(suite: str) -> list[str]:
+    """Scenario names of a shipped suite, or the .toml files of a folder (or one file)."""
+    if suite in SUITES:
+        return scenario_names(suite)
+    path = Path(suite)
+    if path.is_dir():
+        files = sorted(str(p) for p in path.glob("*.toml"))
+        if not files:
+            raise HandsimError(f"suite folder {suite!r} holds no .toml scenario files")
+        return files
+    if path.suffix == ".toml" and path.is_file():
+        return [str(path)]
+    raise HandsimError(f"unknown suite {suite!r}: use quick, table1, extra, or a folder of "
+                       ".toml scenario files")
+
+
+def check_trackers(names: Sequence[str], params: Mapping[str, dict] | None = None) -> None:
+    import tracker
+
+    for n in names:
+        if n not in tracker.names():
+            raise HandsimError(f"unknown tracker {n!r}; choose from {', '.join(tracker.names())}")
+        try:
+            tracker.make(n, **(params or {}).get(n, {}))
+        except ValueError as exc:
+            raise HandsimError(str(exc)) from None
+
+
+def run_sequence(scenario: str, trackers: Sequence[str],
+                 params: Mapping[str, dict] | None = None) -> list[dict]:
+    """Render one sequence and score each tracker on it; one run dict per tracker."""
+    import tracker
+    from handsim.env import HandTrackingEnv
+
+    env = HandTrackingEnv(scenario)
+    sc = env.scenario
+    n = sc.frames
+    made = {name: tracker.make(name, **(params or {}).get(name, {})) for name in trackers}
+    truth = np.full((n, 2), np.nan)
+    visible, over_face, speed, light = (np.zeros(n) for _ in range(4))
+    posture: list[str] = []
+    out = {name: {"c": np.full((n, 2), np.nan), "on": np.zeros(n, bool),
+                  "lost": np.zeros(n, bool), "s": 0.0} for name in trackers}
+    start = None
+    action = np.zeros(2, np.float32)
+    obs, info = env.reset(seed=sc.seed)
+    for k in range(n):
+        if k:
+            obs, _, _, _, info = env.step(action)
+        truth[k] = info["hand_centroid"]
+        visible[k], over_face[k] = info["hand_visible_fraction"], info["over_face"]
+        speed[k], light[k] = float(np.hypot(*info["hand_velocity"])), info["light_gain"]
+        posture.append(info["posture"])
+        if start is None:
+            if visible[k] >= 1.0:
+                start = k
+                for name, t in made.items():
+                    t.init(obs, tuple(int(v) for v in info["hand_bbox"]))
+                    out[name]["c"][k], out[name]["on"][k] = truth[k], True
+            continue
+        for name, t in made.items():
+            t0 = time.perf_counter()
+            r = t.update(obs)
+            out[name]["s"] += time.perf_counter() - t0
+            out[name]["c"][k], out[name]["lost"][k] = r.centroid, r.lost
+        hits = env.hand_contains(np.array([out[name]["c"][k] for name in trackers]))
+        for name, hit in zip(trackers, hits, strict=True):
+            out[name]["on"][k] = hit
+    if start is None:
+        raise HandsimError(f"{sc.name}: the hand is never fully visible, nothing to track")
+    runs = []
+    for name in trackers:
+        o = out[name]
+        run = score.score_run(start=start, centroids=o["c"], on_hand=o["on"], lost=o["lost"],
+                              truth_centroids=truth, visible=visible, over_face=over_face,
+                              speed=speed, posture=posture, light=light, seconds=o["s"])
+        runs.append({"sequence": sc.name, "type": sc.type, "tracker": name, **run})
+    return runs
+
+
+def _worker_init() -> None:
+    import signal
+
+    import cv2
+
+    cv2.setNumThreads(1)  # one process per core: OpenCV's own threads would only contend
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the main process's to handle
+
+
+def _run_job(job: tuple) -> tuple[int, list[dict]]:
+    name, missing, frames, params = job
+    return frames, run_sequence(name, missing, params)
+
+
+def assemble(suite: str, trackers: Sequence[str], sequences: list[dict], runs: list[dict],
+             params: Mapping[str, dict] | None = None) -> dict:
+    """The results document: runs in a fixed order and the per-type sums of Table 2."""
+    order = {s["name"]: i for i, s in enumerate(sequences)}
+    rank = {t: i for i, t in enumerate(trackers)}
+    runs = sorted(runs, key=lambda r: (order[r["sequence"]], rank[r["tracker"]]))
+    types = sorted({s["type"] for s in sequences})
+    by_type = {t: {ty: 0 for ty in types} for t in trackers}
+    for r in runs:
+        by_type[r["tracker"]][r["type"]] += r["tracked_frames"]
+    frames = {ty: sum(s["frames"] for s in sequences if s["type"] == ty) for ty in types}
+    return {
+        "suite": suite,
+        "trackers": list(trackers),
+        "params": {t: dict((params or {}).get(t, {})) for t in trackers},
+        "sequences": sequences,
+        "frames_by_type": frames,
+        "runs": runs,
+        "by_type": by_type,
+        "paper": {"table1_frames": paper.FRAMES, "table2": paper.TABLE2,
+                  "ms_per_frame": paper.MS_PER_FRAME},
+    }
+
+
+def write_json(path: Path, data: dict) -> None:
+    """Write atomically: an interrupted write leaves the previous file whole."""
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(data, indent=1))
+    os.replace(tmp, path)
+
+
+def _previous(path: Path, suite: str) -> list[dict]:
+    if not path.is_file():
+        return []
+    try:
+        data = json.loads(path.read_text())
+    except json.JSONDecodeError:
+        raise HandsimError(f"{path} is not valid JSON; delete it or run without --resume") \
+            from None
+    if data.get("suite") != suite:
+        raise HandsimError(f"{path} holds suite {data.get('suite')!r}, not {suite!r}; use "
+                           "another --out or run without --resume")
+    return list(data.get("runs", []))
+
+
+def bench(suite: str = "quick", trackers: Sequence[str] = ("htfoa", "fof", "msepf", "camshift"),
+          jobs: int | None = None, out: Path = Path("results"), resume: bool = False,
+          params: Mapping[str, dict] | None = None,
+          progress: Callable[[int], None] | None = None) -> dict:
+    """Run the bench, writing ``out/results.json`` as sequences finish; returns the results."""
+    trackers = list(trackers)
+    check_trackers(trackers, params)
+    names = suite_scenarios(suite)
+    scenarios = [load_scenario(n) for n in names]
+    sequences = [{"name": s.name, "type": s.type, "frames": s.frames} for s in scenarios]
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / RESULTS
+    runs = [r for r in (_previous(path, suite) if resume else [])
+            if r["tracker"] in trackers and r["sequence"] in {s.name for s in scenarios}]
+    done = {(r["sequence"], r["tracker"]) for r in runs}
+    todo = []
+    for name, s in zip(names, scenarios, strict=True):
+        missing = [t for t in trackers if (s.name, t) not in done]
+        if missing:
+            todo.append((name, missing, s.frames))
+        elif progress:
+            progress(s.frames)
+    write_json(path, assemble(suite, trackers, sequences, runs, params))
+    jobs = max(1, jobs or os.cpu_count() or 1)
+    if jobs == 1 or len(todo) <= 1:
+        for name, missing, frames in todo:
+            runs += run_sequence(name, missing, params)
+            write_json(path, assemble(suite, trackers, sequences, runs, params))
+            if progress:
+                progress(frames)
+    else:
+        # Longest first, so that the last sequence to finish is a short one.
+        work = [(name, missing, frames, params)
+                for name, missing, frames in sorted(todo, key=lambda t: -t[2])]
+        pool = get_context("spawn").Pool(jobs, initializer=_worker_init)
+        try:
+            results = pool.imap_unordered(_run_job, work)
+            for _ in work:
+                while True:  # a wait with a timeout, so that Ctrl-C gets through at once
+                    try:
+                        frames, done_runs = results.next(timeout=POLL_S)
+                        break
+                    except multiprocessing.TimeoutError:
+                        continue
+                runs += done_runs
+                write_json(path, assemble(suite, trackers, sequences, runs, params))
+                if progress:
+                    progress(frames)
+            pool.close()
+        except BaseException:  # Ctrl-C or a failed sequence: stop the workers now
+            pool.terminate()
+            raise
+        finally:
+            pool.join()
+    return assemble(suite, trackers, sequences, runs, params)

@@ -1,0 +1,171 @@
+"""Reading the bench: Table 2 as Markdown beside the paper's, and the PNG plots.
+
+Absolute frame counts are only comparable with the paper's on the ``table1`` suite (the same
+frame totals per type); the "% of frames" columns compare any suite.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from handsim.eval import paper, score
+
+
+def _pct(num: float, den: float) -> str:
+    return f"{100 * num / den:.1f} %" if den else "-"
+
+
+def table2(results: Mapping) -> str:
+    """Markdown table in Table 2's layout: trackers x types, total, % of frames, ms/frame."""
+    types = list(results["frames_by_type"])
+    frames = results["frames_by_type"]
+    total_frames = sum(frames.values())
+    head = "| tracker | " + " | ".join(types) + " | total | % of frames | ms/frame |"
+    rule = "|---|" + "---:|" * (len(types) + 3)
+    lines = [f"Tracked frames until first loss, summed per video type "
+             f"(suite `{results['suite']}`, {total_frames} frames; paper: Table 2 on "
+             f"{sum(paper.FRAMES.values())} real frames).", "", head, rule]
+    for t in results["trackers"]:
+        row = results["by_type"][t]
+        total = sum(row.values())
+        ms = [r["ms_per_frame"] for r in results["runs"] if r["tracker"] == t]
+        lines.append(f"| {t} | " + " | ".join(str(row[ty]) for ty in types)
+                     + f" | {total} | {_pct(total, total_frames)} | "
+                     + (f"{np.median(ms):.2f}" if ms else "-") + " |")
+        if t in paper.TABLE2:
+            p = paper.TABLE2[t]
+            cells = [str(p.get(ty, "-")) for ty in types]
+            ptotal = sum(p.get(ty, 0) for ty in types)
+            pframes = sum(paper.FRAMES.get(ty, 0) for ty in types)
+            lines.append(f"| {t} (paper) | " + " | ".join(cells) + f" | {ptotal} | "
+                         f"{_pct(ptotal, pframes)} | {paper.MS_PER_FRAME.get(t, '-')} |")
+    lines += ["", "Share of each type's frames tracked (ours / paper):", "",
+              "| tracker | " + " | ".join(types) + " |", "|---|" + "---:|" * len(types)]
+    for t in results["trackers"]:
+        row = results["by_type"][t]
+        cells = []
+        for ty in types:
+            ours = _pct(row[ty], frames[ty])
+            theirs = (_pct(paper.TABLE2[t][ty], paper.FRAMES[ty]) if t in paper.TABLE2
+                      and ty in paper.FRAMES else "-")
+            cells.append(f"{ours} / {theirs}")
+        lines.append(f"| {t} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def parse_table2(text: str) -> dict[str, dict[str, int]]:
+    """The 'ours' rows of :func:`table2`'s first table back as {tracker: {type: frames}}."""
+    lines = [ln for ln in text.splitlines() if ln.startswith("|")]
+    types = [c.strip() for c in lines[0].strip("|").split("|")][1:-3]
+    out = {}
+    for ln in lines[2:]:
+        cells = [c.strip() for c in ln.strip("|").split("|")]
+        if cells[0] == "tracker":
+            break
+        if not cells[0].endswith("(paper)"):
+            out[cells[0]] = {ty: int(v) for ty, v in zip(types, cells[1:], strict=False)}
+    return out
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_table2(results: Mapping, path: Path) -> None:
+    """Grouped bars: share of each type's frames tracked, ours (solid) beside the paper's."""
+    plt = _pyplot()
+    types = list(results["frames_by_type"])
+    trackers = results["trackers"]
+    x = np.arange(len(types))
+    width = 0.8 / max(len(trackers), 1)
+    fig, ax = plt.subplots(figsize=(11, 4.5), dpi=100)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i, t in enumerate(trackers):
+        ours = [results["by_type"][t][ty] / results["frames_by_type"][ty] for ty in types]
+        pos = x - 0.4 + width * (i + 0.5)
+        ax.bar(pos, ours, width * 0.9, color=colours[i % len(colours)], label=f"{t} (ours)")
+        if t in paper.TABLE2:
+            theirs = [paper.TABLE2[t][ty] / paper.FRAMES[ty] for ty in types]
+            ax.scatter(pos, theirs, marker="_", s=220, linewidths=2.5, color="black",
+                       zorder=3, label="paper" if i == 0 else None)
+    ax.set_xticks(x, types)
+    ax.set_xlabel("video type (speed quick, posture change, short sleeves)")
+    ax.set_ylabel("share of frames tracked until first loss")
+    ax.set_ylim(0, 1)
+    ax.set_title(f"Table 2 on suite '{results['suite']}': bars ours, black ticks the paper")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def plot_precision(results: Mapping, path: Path) -> None:
+    """OTB precision curves: share of frames within a centre-error threshold, per tracker."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6, 4.5), dpi=100)
+    for t in results["trackers"]:
+        runs = [r for r in results["runs"] if r["tracker"] == t]
+        if not runs:
+            continue
+        w = np.array([r["frames"] - r["start"] for r in runs], float)
+        curve = np.average(np.array([r["precision_curve"] for r in runs]), axis=0, weights=w)
+        p20 = np.average([r["precision_20px"] for r in runs], weights=w)
+        ax.plot(score.CURVE_PX, curve, label=f"{t} [{p20:.2f} at 20 px]")
+    ax.axvline(score.PRECISION_PX, color="grey", lw=0.8, ls="--")
+    ax.set_xlabel("centre error threshold [px]")
+    ax.set_ylabel("precision (share of frames)")
+    ax.set_ylim(0, 1)
+    ax.set_title(f"Precision, suite '{results['suite']}'")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def figure3(tracker: str, param: str, values: Sequence, by_value: Sequence[Mapping]
+            ) -> tuple[str, dict]:
+    """Figure 3's columns (eq. 14) as a Markdown table, and the heights.
+
+    sum(type) is the summed tracking length of a type; each type's columns are divided by that
+    type's largest sum over the values tried, so the best value of each type reaches 1.
+    """
+    types = list(by_value[0]["frames_by_type"])
+    sums = np.array([[r["by_type"][tracker][ty] for ty in types] for r in by_value], float)
+    heights = sums / np.maximum(sums.max(axis=0, keepdims=True), 1)
+    lines = [f"{tracker}: {param} swept; column heights as eq. 14 (per type, best = 1).", "",
+             f"| {param} | " + " | ".join(types) + " | total frames |",
+             "|---|" + "---:|" * (len(types) + 1)]
+    for v, h, s in zip(values, heights, sums, strict=True):
+        lines.append(f"| {v} | " + " | ".join(f"{x:.2f}" for x in h) + f" | {int(s.sum())} |")
+    best = values[int(np.argmax(sums.sum(axis=1)))]
+    lines += ["", f"Best {param} by total tracked frames: {best} (paper, N_nby: "
+              f"{paper.N_NBY_BEST})."]
+    return "\n".join(lines), {"types": types, "values": list(values),
+                              "heights": heights.round(4).tolist(), "sums": sums.tolist()}
+
+
+def plot_figure3(param: str, fig3: Mapping, path: Path) -> None:
+    plt = _pyplot()
+    types, values, heights = fig3["types"], fig3["values"], np.array(fig3["heights"])
+    x = np.arange(len(types))
+    width = 0.8 / len(values)
+    fig, ax = plt.subplots(figsize=(10, 4.5), dpi=100)
+    for i, v in enumerate(values):
+        ax.bar(x - 0.4 + width * (i + 0.5), heights[i], width * 0.9, label=f"{param}={v}")
+    ax.set_xticks(x, types)
+    ax.set_xlabel("video type")
+    ax.set_ylabel("height (eq. 14)")
+    ax.set_ylim(0, 1.05)
+    ax.set_title(f"Figure 3: {param} swept")
+    ax.legend(fontsize=8, ncol=len(values))
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)

@@ -1,0 +1,155 @@
+"""The moving layer: arm and hand drawn each frame, with hard labels for the ground truth.
+
+The arm and hand are drawn into a premultiplied RGBA canvas covering just them (capsule
+phalanges and a rounded palm, anti-aliased), shaded as a lit height field, textured with skin
+detail that moves with the palm, smeared along the hand's image velocity during the exposure,
+and composited into the frame. A hard label canvas drawn with the same primitives is the ground
+truth of the moving layer.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from handsim.render import skin, textures
+from handsim.render.blur import BLUR_MIN_PX, composite_clipped, motion_blur
+from handsim.render.details import SKIN_TILE, draw_details, skin_texture
+from handsim.render.fixed import SHIFT, fix
+from handsim.render.labels import ARM_SKIN, CLOTHING, HAND
+from handsim.render.shading import shade8
+from handsim.world.rig import FINGER_WIDTHS, FOREARM_WIDTHS, THUMB_WIDTH, HandPose
+from handsim.world.scene import Scene
+
+#: Shading: blur of the height field as a fraction of finger width.
+HEIGHT_SIGMA = 0.45
+#: The shading map is computed at 1/SHADING_SCALE resolution (it is smooth).
+SHADING_SCALE = 4
+#: Upper-arm width [m] as seen (a 0.09-0.10 m arm, partly hidden by the torso).
+UPPER_ARM_WIDTH_M = 0.075
+
+
+@dataclass(frozen=True)
+class LayerTruth:
+    """The moving layer's hard labels in an unclipped box at ``origin`` (x, y) in the frame."""
+
+    origin: tuple[int, int]
+    label: np.ndarray  # (h, w) uint8: HAND, ARM_SKIN or CLOTHING, 0 elsewhere
+    head_offset: tuple[int, int]
+
+
+class ArmLayer:
+    """Draws the user's arm and hand for one episode: colours, sleeves and skin detail fixed."""
+
+    def __init__(self, scene: Scene, tone: np.ndarray, rng: np.random.Generator) -> None:
+        sc = scene.scenario
+        self.scene = scene
+        self.width, self.height = scene.camera.width, scene.camera.height
+        self.light = scene.light_direction()
+        self.shading = sc.lighting.shading
+        self.skin_tex = textures.skin_detail(SKIN_TILE, rng, colour=False)
+        self.colours = {name: tuple(float(v) for v in skin.region(tone, name)) + (255.0,)
+                        for name in ("palm", "back", "forearm", "crease", "nail")}
+        sleeve = np.asarray(sc.person.shirt_rgb, np.float64) * 0.92
+        self.colours["sleeve"] = (*map(float, sleeve), 255.0)
+        self.sleeves = sc.sleeves
+
+    def draw(self, frame: np.ndarray, pose: HandPose, blur_px, head_offset) -> LayerTruth:
+        """Draw the arm and hand into ``frame`` in place; their labels, unclipped."""
+        cam, lay = self.scene.camera, self.scene.layout
+        d = lay.hand_depth_m
+        s = lay.hand_scale
+        L = self.scene.scenario.person.hand_length_m
+        px = {k: cam.project(getattr(pose, k), d) for k in
+              ("elbow", "wrist", "palm", "fingers", "thumb")}
+        px["shoulder"] = cam.project(lay.shoulder_hand_m, d)
+        margin = int(0.06 * s + abs(blur_px[0]) + abs(blur_px[1])) + 4
+        allpts = np.vstack([px["shoulder"][None], px["elbow"][None], px["palm"],
+                            px["fingers"].reshape(-1, 2), px["thumb"]])
+        x0, y0 = np.floor(allpts.min(0)).astype(int) - margin
+        x1, y1 = np.ceil(allpts.max(0)).astype(int) + margin
+        # The label canvas is unclipped (the hand's off-frame part counts for its visibility);
+        # the colour canvas only covers what the frame shows.
+        origin = np.array([x0, y0], float)
+        label = np.zeros((y1 - y0, x1 - x0), np.uint8)
+        cx0, cy0 = max(x0, 0), max(y0, 0)
+        cx1, cy1 = max(min(x1, self.width), cx0 + 1), max(min(y1, self.height), cy0 + 1)
+        corigin = np.array([cx0, cy0], float)
+        rgb = np.zeros((cy1 - cy0, cx1 - cx0, 3), np.uint8)
+        alpha = np.zeros((cy1 - cy0, cx1 - cx0), np.uint8)
+        c = self.colours
+
+        def cap(a, b, width, colour, value):
+            """A capsule from a to b; a, b: (colour-canvas, label-canvas) fixed-point points."""
+            t = max(1, int(round(width)))
+            cv2.line(rgb, a[0], b[0], colour, t, cv2.LINE_AA, SHIFT)
+            cv2.line(alpha, a[0], b[0], 255, t, cv2.LINE_AA, SHIFT)
+            cv2.line(label, a[1], b[1], value, t, cv2.LINE_8, SHIFT)
+
+        def fixed(points):  # both canvases' fixed-point coordinates, as nested int tuples
+            return [tuple(map(tuple, fix(points - o).reshape(-1, 2).tolist()))
+                    for o in (corigin, origin)]
+
+        # Arm: the upper arm from the shoulder, then the forearm, tapered to the wrist.
+        arm_w = UPPER_ARM_WIDTH_M * s
+        sh, el, wr = px["shoulder"], px["elbow"], px["wrist"]
+        fc, fl = fixed(np.vstack([sh, el, sh + 0.5 * (el - sh)]))
+        sh_f, el_f, cut_f = ((fc[i], fl[i]) for i in range(3))
+        if self.sleeves == "short":
+            cap(cut_f, el_f, arm_w, c["forearm"], ARM_SKIN)
+            self._forearm((rgb, alpha, label), el, wr, (corigin, origin), L * s, c["forearm"],
+                          ARM_SKIN)
+            cap(sh_f, cut_f, arm_w * 1.15, c["sleeve"], CLOTHING)
+        else:
+            cap(sh_f, el_f, arm_w * 1.15, c["sleeve"], CLOTHING)
+            self._forearm((rgb, alpha, label), el, wr, (corigin, origin), L * s * 1.12,
+                          c["sleeve"], CLOTHING)
+        # Hand: palm, fingers, thumb (in front of the palm when it crosses it).
+        palm = fix(px["palm"] - corigin)
+        cv2.fillPoly(rgb, [palm], c["palm"], cv2.LINE_AA, SHIFT)
+        cv2.fillPoly(alpha, [palm], 255, cv2.LINE_AA, SHIFT)
+        cv2.fillPoly(label, [fix(px["palm"] - origin)], HAND, cv2.LINE_8, SHIFT)
+        fc, fl = fixed(px["fingers"])
+        back = pose.finger_flexion > math.pi / 2
+        for f in range(4):
+            for p in range(3):
+                i = 4 * f + p
+                width = FINGER_WIDTHS[f] * L * s * (1 - 0.08 * p)
+                cap((fc[i], fl[i]), (fc[i + 1], fl[i + 1]), width,
+                    c["back"] if back[f, p] else c["palm"], HAND)
+        tc, tl = fixed(px["thumb"])
+        for p in range(3):
+            cap((tc[p], tl[p]), (tc[p + 1], tl[p + 1]), THUMB_WIDTH * L * s * (1 - 0.08 * p),
+                c["palm"], HAND)
+        draw_details(rgb, pose, px, corigin, L * s, c, cam, d, L)
+        light = shade8(alpha, self.light, HEIGHT_SIGMA * FINGER_WIDTHS[1] * L * s, self.shading,
+                       scale=SHADING_SCALE)
+        wrist = cam.project(pose.wrist, d) - corigin
+        cv2.multiply(light, skin_texture(self.skin_tex, wrist, alpha.shape), dst=light,
+                     scale=1 / 128)
+        cv2.multiply(rgb, cv2.cvtColor(light, cv2.COLOR_GRAY2RGB), dst=rgb, scale=1 / 128)
+        shift = (0, 0)
+        if math.hypot(*blur_px) >= BLUR_MIN_PX:
+            rgb, alpha, shift = motion_blur(rgb, alpha, *blur_px)
+        composite_clipped(frame, rgb, alpha, (cx0 + shift[0], cy0 + shift[1]))
+        return LayerTruth((int(x0), int(y0)), label, head_offset)
+
+    def _forearm(self, canvases, elbow, wrist, origins, Ls, colour, value) -> None:
+        """A tapered forearm, rounded at both ends, on the (colour, alpha, label) canvases.
+
+        ``origins``: the frame positions of the colour (and alpha) canvas and of the label one.
+        """
+        rgb, alpha, label = canvases
+        d = wrist - elbow
+        n = np.array([-d[1], d[0]]) / max(float(np.hypot(*d)), 1e-6)
+        we, ww = FOREARM_WIDTHS[1] * Ls / 2, FOREARM_WIDTHS[0] * Ls / 2
+        quad = np.array([elbow + n * we, wrist + n * ww, wrist - n * ww, elbow - n * we])
+        for canvas, origin, col, aa in ((rgb, origins[0], colour, cv2.LINE_AA),
+                                        (alpha, origins[0], 255, cv2.LINE_AA),
+                                        (label, origins[1], value, cv2.LINE_8)):
+            cv2.fillConvexPoly(canvas, fix(quad - origin), col, aa, SHIFT)
+            for centre, r in ((elbow, we), (wrist, ww)):
+                cv2.circle(canvas, tuple(fix(centre - origin)), int(r * 16), col, -1, aa, SHIFT)

@@ -1,0 +1,78 @@
+"""Ground truth from the scene state: the hand mask and what follows from it.
+
+The hand is palm, fingers and thumb, ending at the wrist crease (the paper: wrist and arm skin
+are not hand). Its mask is the moving layer's hard label canvas, drawn with the same primitives
+as the frame, so it is exactly where the hand was drawn, never guessed from pixels.
+
+Label image values: 0 background, 1 hand, 2 arm skin, 3 face and neck skin, 4 other skin (a
+second person), 5 clothing, hair and objects.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from handsim.render.labels import FACE_SKIN, HAND
+from handsim.render.renderer import LayerTruth
+
+#: The hand counts as over the face when at least this fraction of its visible pixels cover
+#: face or neck skin.
+OVER_FACE_FRACTION = 0.10
+
+
+@dataclass(frozen=True)
+class HandTruth:
+    """Per-frame ground truth of the hand, in frame pixels."""
+
+    centroid: tuple[float, float]  # (x, y); (nan, nan) when no hand pixel is visible
+    bbox: tuple[int, int, int, int]  # (x, y, w, h); zeros when not visible
+    visible_fraction: float  # visible hand pixels / all hand pixels, in and out of frame
+    over_face: bool
+    mask_origin: tuple[int, int]  # the mask crop's top-left in the frame
+    mask: np.ndarray  # (h, w) bool crop of the visible hand
+
+
+def hand_truth(layer: LayerTruth, behind: Callable[[int, int, int, int], np.ndarray],
+               frame_shape: tuple[int, int]) -> HandTruth:
+    """Hand truth from the moving layer; ``behind(x0, y0, x1, y1)`` gives the labels under it."""
+    H, W = frame_shape
+    ox, oy = layer.origin
+    hand8 = cv2.compare(layer.label, HAND, cv2.CMP_EQ)  # 255 on the hand, as uint8 for cv2
+    total = cv2.countNonZero(hand8)
+    h, w = hand8.shape
+    X0, Y0, X1, Y1 = max(ox, 0), max(oy, 0), min(ox + w, W), min(oy + h, H)
+    crop8 = (hand8[Y0 - oy:Y1 - oy, X0 - ox:X1 - ox] if X1 > X0 and Y1 > Y0
+             else np.zeros((0, 0), np.uint8))
+    visible = cv2.countNonZero(crop8) if crop8.size else 0
+    if visible == 0:
+        return HandTruth((float("nan"),) * 2, (0, 0, 0, 0), 0.0, False, (X0, Y0),
+                         np.zeros((0, 0), bool))
+    m = cv2.moments(crop8, binaryImage=True)
+    cx, cy = m["m10"] / m["m00"] + X0, m["m01"] / m["m00"] + Y0
+    bx, by, bw, bh = cv2.boundingRect(crop8)
+    crop = crop8 > 0
+    face = behind(X0, Y0, X1, Y1) == FACE_SKIN
+    over = np.count_nonzero(face & crop) >= OVER_FACE_FRACTION * visible
+    return HandTruth((float(cx), float(cy)), (bx + X0, by + Y0, bw, bh), visible / total,
+                     bool(over), (X0, Y0), crop)
+
+
+def on_hand(truth: HandTruth, point: np.ndarray) -> bool:
+    """Whether ``point`` (x, y) [px] falls on a hand pixel (pixel containing the point)."""
+    x, y = int(np.floor(point[0])) - truth.mask_origin[0], int(np.floor(point[1])) - \
+        truth.mask_origin[1]
+    h, w = truth.mask.shape
+    return bool(0 <= x < w and 0 <= y < h and truth.mask[y, x])
+
+
+def full_mask(truth: HandTruth, frame_shape: tuple[int, int]) -> np.ndarray:
+    """(H, W) bool hand mask of the whole frame."""
+    out = np.zeros(frame_shape, bool)
+    h, w = truth.mask.shape
+    x0, y0 = truth.mask_origin
+    out[y0:y0 + h, x0:x0 + w] = truth.mask
+    return out

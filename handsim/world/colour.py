@@ -1,0 +1,51 @@
+"""Colour in the world: the skin locus every complexion lies on, and the light's colour.
+
+Skin chromaticities (r = R/(R+G+B), g = G/(R+G+B)) of every complexion fall in a narrow band,
+the skin locus (Soriano et al., "Skin detection in video under changing illumination
+conditions", 2000): r ~ 0.36-0.56, g ~ 0.27-0.37. The webcam frames in the shared reference
+measure r = 0.41-0.44, g = 0.31 on the hand. A scenario's person is validated against it; the
+light's colour temperature reaches the frame through a webcam's partial auto white balance.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+SKIN_LOCUS_R = (0.36, 0.56)
+SKIN_LOCUS_G = (0.27, 0.37)
+#: The camera's white balance is set for this temperature [K] and corrects only part of any
+#: departure from it, as webcam auto white balance does.
+WHITE_POINT_K, AWB_STRENGTH = 5500.0, 0.6
+
+
+def chromaticity(rgb: np.ndarray) -> np.ndarray:
+    """(…, 2) normalised r, g of (…, 3) RGB values."""
+    rgb = np.asarray(rgb, dtype=np.float64)
+    return rgb[..., :2] / np.maximum(rgb.sum(-1, keepdims=True), 1e-9)
+
+
+def in_skin_locus(rgb: np.ndarray) -> bool:
+    r, g = chromaticity(rgb)
+    return SKIN_LOCUS_R[0] <= r <= SKIN_LOCUS_R[1] and SKIN_LOCUS_G[0] <= g <= SKIN_LOCUS_G[1]
+
+
+def blackbody_rgb(kelvin: float) -> np.ndarray:
+    """Approximate linear-ish sRGB of a blackbody at ``kelvin`` (Tanner Helland's fit), max 1."""
+    t = kelvin / 100.0
+    if t <= 66:
+        r = 255.0
+        g = 99.4708025861 * np.log(t) - 161.1195681661
+        b = 0.0 if t <= 19 else 138.5177312231 * np.log(t - 10) - 305.0447927307
+    else:
+        r = 329.698727446 * (t - 60) ** -0.1332047592
+        g = 288.1221695283 * (t - 60) ** -0.0755148492
+        b = 255.0
+    rgb = np.clip(np.array([r, g, b], dtype=np.float64), 1, 255)
+    return rgb / rgb.max()
+
+
+def white_balance_gains(kelvin: float) -> np.ndarray:
+    """(3,) RGB gains of light at ``kelvin`` as a webcam with partial auto white balance sees it."""
+    ratio = blackbody_rgb(kelvin) / blackbody_rgb(WHITE_POINT_K)
+    gains = ratio ** (1 - AWB_STRENGTH)
+    return gains / gains.mean()

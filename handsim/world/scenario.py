@@ -1,0 +1,222 @@
+"""Scenarios: what one simulated webcam clip contains, as frozen dataclasses loaded from TOML.
+
+A scenario file (``scenarios/<suite>/<name>.toml``) names a person from ``scenarios/people.toml``,
+the sleeves, the motion, and optionally the lighting, camera and scene tables. Everything random
+(the exact trajectory, posture times, texture, noise) is drawn from the environment's seeded
+``np_random``, so one file and one seed give one clip, bit for bit. The paper's video type
+(Table 1) is derived, not stated: speed bit, posture-change bit, sleeve bit.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import tomllib
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from handsim.errors import ScenarioError
+from handsim.world.colour import SKIN_LOCUS_G, SKIN_LOCUS_R, chromaticity, in_skin_locus
+from handsim.world.config import bounded, build, one_of
+
+#: Peak hand speed of each movement [m/s]. Slow: a hand drifting past the face in 1-3 s, the
+#: paper's slow videos; quick: a sweeping wave or a fast point (a brisk wave peaks near 2 m/s).
+SPEED_BANDS_MPS = {"slow": (0.10, 0.30), "quick": (0.80, 2.00)}
+
+POSTURES = ("open", "spread", "relaxed", "fist", "point", "pinch", "thumb_up")
+MOTIONS = ("across_face", "around_face", "free")
+SUITES = ("quick", "table1", "extra")
+PEOPLE_FILE = "people.toml"
+
+RGB = tuple[int, int, int]
+
+
+@dataclass(frozen=True)
+class Person:
+    """A simulated user: body sizes [m] and colours (sRGB under neutral light, before shading)."""
+
+    name: str
+    sex: str = field(default="female", metadata=one_of("female", "male"))
+    skin_rgb: RGB = field(default=(200, 150, 125), metadata=bounded(0, 255))
+    lip_rgb: RGB = field(default=(170, 95, 95), metadata=bounded(0, 255))
+    hair_rgb: RGB = field(default=(35, 28, 25), metadata=bounded(0, 255))
+    hair_style: str = field(default="short", metadata=one_of("short", "long", "bun"))
+    eye_rgb: RGB = field(default=(60, 40, 30), metadata=bounded(0, 255))
+    shirt_rgb: RGB = field(default=(60, 80, 120), metadata=bounded(0, 255))
+    glasses: bool = False
+    hand_length_m: float = field(default=0.185, metadata=bounded(0.14, 0.23))
+    face_height_m: float = field(default=0.22, metadata=bounded(0.17, 0.27))
+
+    def __post_init__(self) -> None:
+        if not in_skin_locus(np.asarray(self.skin_rgb)):
+            r, g = chromaticity(np.asarray(self.skin_rgb))
+            raise ScenarioError(
+                f"person {self.name!r}: skin_rgb {list(self.skin_rgb)} is not a skin colour: its "
+                f"chromaticity r={r:.3f}, g={g:.3f} lies outside the skin locus "
+                f"(r {SKIN_LOCUS_R[0]}-{SKIN_LOCUS_R[1]}, g {SKIN_LOCUS_G[0]}-{SKIN_LOCUS_G[1]})"
+            )
+
+
+@dataclass(frozen=True)
+class Motion:
+    """How the hand moves: path shape, speed band, posture changes."""
+
+    kind: str = field(default="across_face", metadata=one_of(*MOTIONS))
+    speed: str = field(default="slow", metadata=one_of(*SPEED_BANDS_MPS))
+    posture_change: bool = False
+    posture: str = field(default="open", metadata=one_of(*POSTURES))  # held / first posture
+    posture_interval_s: tuple[float, float] = field(default=(1.0, 3.0), metadata=bounded(0.2, 30))
+    pause_s: tuple[float, float] | None = field(default=None, metadata=bounded(0.0, 10))  # holds
+
+    @property
+    def speed_range_mps(self) -> tuple[float, float]:
+        return SPEED_BANDS_MPS[self.speed]
+
+
+@dataclass(frozen=True)
+class Lighting:
+    """Illumination over the clip. Gains are relative exposure; temperatures in kelvin."""
+
+    gain: float = field(default=1.0, metadata=bounded(0.1, 2.0))
+    gain_end: float | None = field(default=None, metadata=bounded(0.1, 2.0))
+    change_span: tuple[float, float] = field(default=(0.3, 0.7), metadata=bounded(0.0, 1.0))
+    drift: float = field(default=0.03, metadata=bounded(0.0, 0.3))  # slow auto-exposure wander
+    flicker: float = field(default=0.01, metadata=bounded(0.0, 0.2))  # mains beat, relative
+    temperature_k: float = field(default=4800.0, metadata=bounded(2000, 10000))
+    temperature_end_k: float | None = field(default=None, metadata=bounded(2000, 10000))
+    azimuth_deg: float = field(default=120.0, metadata=bounded(-360, 360))  # 90: from above
+    shading: float = field(default=0.35, metadata=bounded(0.0, 1.0))  # key-light contrast
+
+
+@dataclass(frozen=True)
+class CameraConfig:
+    """The webcam: field of view, sensor noise, shutter and compression."""
+
+    hfov_deg: float = field(default=60.0, metadata=bounded(40, 100))
+    noise_sigma: float = field(default=2.0, metadata=bounded(0.0, 20.0))  # DN at gain 1
+    exposure: float = field(default=0.5, metadata=bounded(0.0, 1.0))  # shutter / frame time
+    jpeg_quality: int = field(default=0, metadata=bounded(0, 100))  # 0: no compression
+    fps: float = field(default=30.0, metadata=bounded(5, 120))
+
+
+@dataclass(frozen=True)
+class SceneConfig:
+    """What surrounds the user, and where the user sits [m]."""
+
+    background: str = "office"  # "office" or "photo:<scikit-image data name>"
+    second_person: bool = False
+    skin_object: str = field(default="none", metadata=one_of("none", "wood", "cardboard"))
+    clutter: int = field(default=6, metadata=bounded(0, 20))
+    distance_m: float = field(default=0.75, metadata=bounded(0.5, 1.2))  # camera to face
+    hand_forward_m: float = field(default=0.10, metadata=bounded(0.0, 0.35))  # hand before face
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One clip: its length, default seed, person, sleeves and the tables above."""
+
+    name: str
+    frames: int = field(metadata=bounded(2, 1_000_000))
+    person: Person
+    seed: int = field(default=0, metadata=bounded(0, 2**31 - 1))
+    sleeves: str = field(default="long", metadata=one_of("long", "short"))
+    motion: Motion = Motion()
+    lighting: Lighting = Lighting()
+    camera: CameraConfig = CameraConfig()
+    scene: SceneConfig = SceneConfig()
+
+    def __post_init__(self) -> None:
+        bg = self.scene.background
+        if bg != "office" and not bg.startswith("photo:"):
+            raise ScenarioError(
+                f"{self.name}: 'scene.background' must be 'office' or 'photo:<name>', got {bg!r}"
+            )
+
+    @property
+    def type(self) -> str:
+        """The paper's Table 1 type id: speed (quick=1), posture change (1), sleeves (short=1)."""
+        return "".join(
+            str(int(b))
+            for b in (
+                self.motion.speed == "quick",
+                self.motion.posture_change,
+                self.sleeves == "short",
+            )
+        )
+
+    def with_frames(self, frames: int) -> Scenario:
+        return replace(self, frames=frames)
+
+
+def _scenario_root() -> Path:
+    """The shipped ``scenarios/`` folder (package data ``handsim.scenarios``, or the checkout)."""
+    spec = importlib.util.find_spec("handsim.scenarios")
+    for location in spec.submodule_search_locations if spec else ():
+        if Path(location, PEOPLE_FILE).is_file():
+            return Path(location)
+    return Path(__file__).resolve().parents[2] / "scenarios"
+
+
+def _read_toml(text: str, where: str) -> dict[str, Any]:
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(f"{where}: not valid TOML ({exc})") from None
+
+
+def load_people() -> dict[str, Person]:
+    """The simulated people of ``scenarios/people.toml``, by name."""
+    data = _read_toml((_scenario_root() / PEOPLE_FILE).read_text(), PEOPLE_FILE)
+    return {name: build(Person, {"name": name, **table}, PEOPLE_FILE)
+            for name, table in data.items()}
+
+
+def scenario_names(suite: str | None = None) -> list[str]:
+    """Names of the shipped scenarios (``suite/name``), optionally of one suite, sorted."""
+    root = _scenario_root()
+    names = []
+    for s in SUITES if suite is None else (suite,):
+        folder = root / s
+        if folder.is_dir():
+            names += [f"{s}/{p.name[:-5]}" for p in folder.iterdir() if p.name.endswith(".toml")]
+    return sorted(names)
+
+
+def parse_scenario(data: dict[str, Any], where: str, name: str) -> Scenario:
+    """Validate a TOML mapping into a :class:`Scenario`; ``where`` names the source in errors."""
+    data = dict(data)
+    data.setdefault("name", name)
+    person = data.pop("person", None)
+    if isinstance(person, str):
+        people = load_people()
+        if person not in people:
+            raise ScenarioError(
+                f"{where}: 'person' must be one of {', '.join(sorted(people))}; got {person!r}"
+            )
+        resolved = people[person]
+    elif isinstance(person, dict):
+        resolved = build(Person, {"name": "inline", **person}, where, "person.")
+    else:
+        raise ScenarioError(f"{where}: 'person' must be a name from {PEOPLE_FILE} or a table")
+    return build(Scenario, data, where, person=resolved)
+
+
+def load_scenario(spec: str | Path | Scenario) -> Scenario:
+    """A scenario from a shipped name (``quick/001``), a path to a TOML file, or as given."""
+    if isinstance(spec, Scenario):
+        return spec
+    path = Path(spec)
+    if path.suffix == ".toml" or path.exists():
+        if not path.is_file():
+            raise ScenarioError(f"scenario file {str(path)!r} does not exist")
+        return parse_scenario(_read_toml(path.read_text(), str(path)), str(path), path.stem)
+    resource = _scenario_root() / f"{spec}.toml"
+    if not resource.is_file():
+        raise ScenarioError(
+            f"unknown scenario {str(spec)!r}: give a shipped name such as quick/001, "
+            "table1/011-3 or extra/low_light (`handtrack list`), or a path to a .toml file"
+        )
+    return parse_scenario(_read_toml(resource.read_text(), f"{spec}.toml"), f"{spec}.toml",
+                          str(spec))

@@ -1,0 +1,122 @@
+"""The scene's state over time: where the user sits, the arm rig, the paths, the head's sway.
+
+:class:`Scene` owns the pymunk rig and the per-clip plans drawn from the episode's ``rng``;
+:meth:`Scene.advance` moves everything one frame. It knows nothing of pixels except through
+the one :class:`~handsim.world.camera.Camera`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from handsim.world import trajectory
+from handsim.world.body import RIGHT_ARM_PIVOT_M, RIGHT_SHOULDER_M
+from handsim.world.camera import Camera
+from handsim.world.lighting import LightingTimeline
+from handsim.world.posture import POSTURES
+from handsim.world.rig import FOREARM, UPPER_ARM, HandPose, Rig
+from handsim.world.scenario import Scenario
+
+#: Physics sub-steps per frame (240 Hz at 30 fps keeps the finger springs stable).
+SUBSTEPS = 8
+#: The hand's centre lies this fraction of the hand length from the wrist crease.
+HAND_CENTRE_FROM_WRIST = 0.45
+#: Where the user's face sits in the image at rest: fraction of width (jittered) and height.
+FACE_X_FRACTION, FACE_X_JITTER_PX = 0.52, 30.0
+FACE_Y_FRACTION, FACE_Y_JITTER_PX = 0.30, 12.0
+#: The wrist target stays inside this fraction of the arm's reach.
+REACH_FRACTION = 0.97
+MIN_REACH_FACTOR = 1.15  # and at least this much beyond the folded arm's |forearm - upper arm|
+
+
+@dataclass(frozen=True)
+class Layout:
+    """Where things are: the face in the image, and the scales of the two depth planes."""
+
+    face_px: tuple[float, float]  # face centre at rest [px]
+    body_depth_m: float
+    hand_depth_m: float
+    body_scale: float  # [px/m] at the face
+    hand_scale: float  # [px/m] at the hand
+    face_hand_m: np.ndarray  # face centre expressed in the hand plane [m]
+    shoulder_hand_m: np.ndarray  # right shoulder in the hand plane [m] (where the sleeve starts)
+    pivot_hand_m: np.ndarray  # the arm chain's pivot in the hand plane [m]
+
+
+def make_layout(scenario: Scenario, camera: Camera, rng: np.random.Generator) -> Layout:
+    d_body = scenario.scene.distance_m
+    d_hand = d_body - scenario.scene.hand_forward_m
+    face = (camera.width * FACE_X_FRACTION + rng.uniform(-1, 1) * FACE_X_JITTER_PX,
+            camera.height * FACE_Y_FRACTION + rng.uniform(-1, 1) * FACE_Y_JITTER_PX)
+    s_body = camera.scale(d_body)
+    shoulder_px = np.array(face) + np.array(RIGHT_SHOULDER_M) * s_body
+    pivot_px = np.array(face) + np.array(RIGHT_ARM_PIVOT_M) * s_body
+    return Layout(face, d_body, d_hand, s_body, camera.scale(d_hand),
+                  camera.unproject(np.array(face), d_hand),
+                  camera.unproject(shoulder_px, d_hand), camera.unproject(pivot_px, d_hand))
+
+
+class Scene:
+    """One clip's world: call :meth:`advance` once per frame after the first."""
+
+    def __init__(self, scenario: Scenario, rng: np.random.Generator) -> None:
+        self.scenario = scenario
+        self.camera = Camera(hfov_deg=scenario.camera.hfov_deg)
+        self.fps = scenario.camera.fps
+        self.layout = make_layout(scenario, self.camera, rng)
+        n = (scenario.frames + 1) * SUBSTEPS
+        dt = 1.0 / (self.fps * SUBSTEPS)
+        L = scenario.person.hand_length_m
+        centre = self.layout.face_hand_m + trajectory.hand_path(scenario.motion, n, dt, rng)
+        self.roll = trajectory.hand_roll(n, dt, rng)
+        offset = HAND_CENTRE_FROM_WRIST * L * np.stack([np.cos(self.roll), np.sin(self.roll)], 1)
+        self.wrist_targets = _within_reach(centre - offset, self.layout.pivot_hand_m,
+                                           MIN_REACH_FACTOR * abs(FOREARM - UPPER_ARM) * L,
+                                           REACH_FRACTION * (UPPER_ARM + FOREARM) * L)
+        self.postures = trajectory.posture_schedule(scenario.motion, scenario.frames, self.fps,
+                                                    rng)
+        self.sway = trajectory.head_sway(scenario.frames, self.fps, rng)
+        self.lighting = LightingTimeline(scenario.lighting, scenario.frames, self.fps, rng)
+        self.rig = Rig(L, self.layout.pivot_hand_m, self.wrist_targets[0], float(self.roll[0]),
+                       self.fps, SUBSTEPS)
+        self.rig.set_posture_now(POSTURES[self.postures[0][1]].vector())
+        self.frame = 0
+        self.posture = self.postures[0][1]
+        self._next_posture = 1
+        self.pose: HandPose = self.rig.pose()
+
+    @property
+    def last_frame(self) -> int:
+        return self.scenario.frames - 1
+
+    def advance(self) -> None:
+        """Move the world on by one frame."""
+        self.frame += 1
+        if (self._next_posture < len(self.postures)
+                and self.postures[self._next_posture][0] <= self.frame):
+            self.posture = self.postures[self._next_posture][1]
+            self.rig.set_posture(POSTURES[self.posture].vector())
+            self._next_posture += 1
+        sl = slice(self.frame * SUBSTEPS, (self.frame + 1) * SUBSTEPS)
+        self.rig.step(self.wrist_targets[sl], self.roll[sl])
+        self.pose = self.rig.pose()
+
+    def head_offset_px(self) -> tuple[int, int]:
+        """Integer head displacement from rest [px] in this frame."""
+        dx, dy = self.sway[min(self.frame, len(self.sway) - 1)] * self.layout.body_scale
+        return int(round(dx)), int(round(-dy))
+
+    def light_direction(self) -> np.ndarray:
+        """Unit vector in image coordinates (y down) pointing toward the key light."""
+        az = math.radians(self.scenario.lighting.azimuth_deg)
+        return np.array([math.cos(az), -math.sin(az)])
+
+
+def _within_reach(points: np.ndarray, pivot: np.ndarray, near: float, far: float) -> np.ndarray:
+    """Points moved radially into the annulus near <= |p - pivot| <= far a two-link arm reaches."""
+    d = points - pivot
+    r = np.maximum(np.hypot(d[:, 0], d[:, 1])[:, None], 1e-9)
+    return pivot + d * (np.clip(r, near, far) / r)

@@ -1,0 +1,130 @@
+"""``handtrack bench``: identical results whatever --jobs, resumable, table matches the JSON."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from handsim.cli import main
+from handsim.eval import report
+from handsim.eval.bench import bench
+
+TINY = {
+    "a": 'frames = 40\nseed = 3\nperson = "wei"\nsleeves = "short"\n',
+    "b": 'frames = 40\nseed = 4\nperson = "mei"\n[motion]\nspeed = "quick"\n',
+    "c": 'frames = 40\nseed = 5\nperson = "lin"\n[motion]\nposture_change = true\n',
+}
+TRACKERS = ["htfoa", "fof", "msepf", "camshift"]
+
+
+@pytest.fixture
+def suite(tmp_path):
+    folder = tmp_path / "suite"
+    folder.mkdir()
+    for name, text in TINY.items():
+        (folder / f"{name}.toml").write_text(text)
+    return folder
+
+
+def _scores(results):
+    """Everything but the measured times."""
+    runs = [{k: v for k, v in r.items() if k != "ms_per_frame"} for r in results["runs"]]
+    return {**results, "runs": runs}
+
+
+def test_jobs_1_and_2_give_the_same_results(suite, tmp_path):
+    one = bench(str(suite), TRACKERS, jobs=1, out=tmp_path / "one")
+    two = bench(str(suite), TRACKERS, jobs=2, out=tmp_path / "two")
+    assert _scores(one) == _scores(two)
+    on_disk = json.loads((tmp_path / "two" / "results.json").read_text())
+    assert _scores(on_disk) == _scores(two)
+    assert len(one["runs"]) == 12
+    for key in ("suite", "trackers", "sequences", "runs", "by_type", "paper"):
+        assert key in on_disk
+    run = on_disk["runs"][0]
+    for key in ("sequence", "type", "tracker", "frames", "tracked_frames", "on_hand_fraction",
+                "precision_20px", "mean_center_error_px", "ms_per_frame", "lost_at",
+                "lost_cause"):
+        assert key in run
+
+
+def _wait_for_runs(out, timeout=120.0) -> None:
+    """Until a running bench has saved its first finished sequence in ``out``."""
+    deadline = time.monotonic() + timeout
+    path = out / "results.json"
+    while time.monotonic() < deadline:
+        if path.exists() and json.loads(path.read_text())["runs"]:
+            return
+        time.sleep(0.05)
+    raise AssertionError(f"no run saved in {path} within {timeout} s")
+
+
+def test_a_killed_run_resumes_and_ends_with_the_same_results(suite, tmp_path):
+    full = bench(str(suite), TRACKERS, jobs=1, out=tmp_path / "full")
+    out = tmp_path / "killed"
+    cmd = [sys.executable, "-m", "handsim.cli", "bench", "--suite", str(suite), "--jobs", "1",
+           "--out", str(out)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    _wait_for_runs(out)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    partial = json.loads((out / "results.json").read_text())
+    assert 0 < len(partial["runs"]) < 12
+    resumed = bench(str(suite), TRACKERS, jobs=1, out=out, resume=True)
+    assert _scores(resumed) == _scores(full)
+
+
+def test_the_printed_table_matches_the_json(suite, tmp_path, capsys):
+    assert main(["bench", "--suite", str(suite), "--jobs", "1", "--out", str(tmp_path)]) == 0
+    printed = capsys.readouterr().out
+    results = json.loads((tmp_path / "results.json").read_text())
+    assert report.parse_table2(printed) == results["by_type"]
+    assert (tmp_path / "table2.png").stat().st_size > 10_000
+    assert (tmp_path / "precision.png").stat().st_size > 10_000
+
+
+def test_sweep_writes_figure3(suite, tmp_path, capsys):
+    assert main(["sweep", "htfoa", "n_nby", "5,20", "--suite", str(suite), "--jobs", "1",
+                 "--out", str(tmp_path)]) == 0
+    fig3 = json.loads((tmp_path / "figure3.json").read_text())
+    assert fig3["values"] == [5, 20] and len(fig3["heights"]) == 2
+    assert max(max(col) for col in zip(*fig3["heights"], strict=True)) == 1.0
+    assert (tmp_path / "figure3.png").exists()
+    assert "| n_nby |" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("args, message", [
+    (["bench", "--suite", "nope"], "unknown suite 'nope'"),
+    (["bench", "--trackers", "htfoa,kcf"], "unknown tracker 'kcf'"),
+    (["sweep", "htfoa", "n_nby", "0"], "HTFOAParams.n_nby must be in"),
+    (["sweep", "htfoa", "wobble", "1"], "has no parameter 'wobble'"),
+])
+def test_bad_suite_tracker_or_parameter_is_a_one_line_error(tmp_path, args, message):
+    p = subprocess.run([sys.executable, "-m", "handsim.cli", *args, "--out", str(tmp_path)],
+                       capture_output=True, text=True)
+    assert p.returncode == 2
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0] and "Traceback" not in p.stderr
+
+
+def test_ctrl_c_stops_a_parallel_bench_at_once_and_keeps_what_finished(suite, tmp_path,
+                                                                     interruptible):
+    for name in ("long1", "long2", "long3"):  # the work still running when the signal lands
+        (suite / f"{name}.toml").write_text('frames = 600\nseed = 9\nperson = "jun"\n')
+    out = tmp_path / "interrupted"
+    proc = interruptible([sys.executable, "-m", "handsim.cli", "bench", "--suite", str(suite),
+                          "--jobs", "2", "--out", str(out)], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    _wait_for_runs(out)
+    sent = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130 and time.monotonic() - sent < 10
+    assert "interrupted" in err and "Traceback" not in err
+    saved = json.loads((out / "results.json").read_text())["runs"]
+    assert saved and len(saved) % len(TRACKERS) == 0  # whole sequences only

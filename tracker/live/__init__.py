@@ -1,0 +1,5 @@
+"""Trackers on live input: camera, video and folder sources, the live loop that writes the
+trajectory CSV, the MJPEG view server, HandVu-like auto-start and the overlay drawing.
+
+Imports the algorithms in ``tracker``; the algorithms never import it, nor anything of handsim.
+"""
