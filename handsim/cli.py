@@ -10,12 +10,19 @@ status 2, without a traceback.
 from __future__ import annotations
 
 import argparse
+import os
+import signal
 import sys
 from pathlib import Path
 
 from handsim.errors import HandsimError
+from handsim.eval import outputs
+
+MAX_SEED = 2**31 - 1  # numpy's legacy seed range, which a scenario's seed also keeps to
 
 EXIT_USER_ERROR = 2
+EXIT_INTERRUPTED = 130  # as a shell reports a command ended by Ctrl-C
+EXIT_BROKEN_PIPE = 141  # as a shell reports a command ended by SIGPIPE (``| head``)
 
 
 def _progress(total: int, desc: str):
@@ -24,17 +31,26 @@ def _progress(total: int, desc: str):
     return tqdm(total=total, unit="frame", desc=desc, disable=None, smoothing=0.1)
 
 
+def _scenario_input(spec: str) -> dict[str, Path | None]:
+    return {"SCENARIO": Path(spec) if Path(spec).is_file() else None}
+
+
 def _render(args: argparse.Namespace) -> int:
     from handsim.env import HandTrackingEnv
     from handsim.eval.clip import render_clip
 
+    outs = {"--out": outputs.output_file("--out", args.out, (".mp4",)),
+            "--truth": outputs.output_file("--truth", args.truth, (".csv",)),
+            "--preview": args.preview and outputs.output_file("--preview", args.preview,
+                                                              (".png",)),
+            "--masks": args.masks and outputs.output_file("--masks", args.masks, (".npz",)),
+            "--frames": args.frames and outputs.empty_folder("--frames", args.frames)}
+    outputs.check_distinct(_scenario_input(args.scenario), outs)
     env = HandTrackingEnv(scenario=args.scenario)
     seed = env.scenario.seed if args.seed is None else args.seed
     with _progress(env.scenario.frames, env.scenario.name) as bar:
-        summary = render_clip(env, seed, Path(args.out), Path(args.truth),
-                              Path(args.preview) if args.preview else None, bar.update,
-                              Path(args.frames) if args.frames else None,
-                              Path(args.masks) if args.masks else None)
+        summary = render_clip(env, seed, outs["--out"], outs["--truth"], outs["--preview"],
+                              bar.update, outs["--frames"], outs["--masks"])
     print(f"{env.scenario.name} (type {env.scenario.type}, seed {seed}): {summary['frames']} "
           f"frames, hand over the face in {summary['over_face_frames']}; wrote {args.out}, "
           f"{args.truth}" + (f", {args.preview}" if args.preview else ""))
@@ -42,10 +58,23 @@ def _render(args: argparse.Namespace) -> int:
 
 
 def _suite_frames(suite: str) -> int:
-    from handsim.eval.bench import suite_scenarios
-    from handsim.world.scenario import load_scenario
+    from handsim.eval.bench import load_suite
 
-    return sum(load_scenario(n).frames for n in suite_scenarios(suite))
+    return sum(s.frames for s in load_suite(suite)[1])
+
+
+def _run_folder(args: argparse.Namespace) -> Path:
+    """``--out`` of bench and sweep, checked: a writable folder, not inside the suite folder."""
+    if args.resume and args.force:
+        raise HandsimError("--resume keeps the saved runs and --force replaces them; give one")
+    out = outputs.output_folder("--out", args.out)
+    suite = Path(args.suite)
+    outputs.check_distinct({"--suite": suite if suite.exists() else None}, {"--out": out})
+    return out
+
+
+def _trackers(text: str) -> list[str]:
+    return [t.strip() for t in text.split(",") if t.strip()]
 
 
 def _bench(args: argparse.Namespace) -> int:
@@ -53,19 +82,20 @@ def _bench(args: argparse.Namespace) -> int:
 
     from handsim.eval import report
     from handsim.eval.bench import bench
+    from handsim.eval.results import PRECISION_PNG, RESULTS, TABLE2_PNG
 
-    out = Path(args.out)
-    trackers = [t.strip() for t in args.trackers.split(",") if t.strip()]
+    out = _run_folder(args)
     start = time.perf_counter()
     with _progress(_suite_frames(args.suite), f"bench {args.suite}") as bar:
-        results = bench(args.suite, trackers, args.jobs, out, args.resume, progress=bar.update)
+        results = bench(args.suite, _trackers(args.trackers), args.jobs, out, args.resume,
+                        progress=bar.update, force=args.force)
     elapsed = time.perf_counter() - start
-    report.plot_table2(results, out / "table2.png")
-    report.plot_precision(results, out / "precision.png")
+    for name, plot in ((TABLE2_PNG, report.plot_table2), (PRECISION_PNG, report.plot_precision)):
+        with outputs.atomic(out / name) as tmp:
+            plot(results, tmp)
     print(report.table2(results))
     print(f"\n{len(results['runs'])} runs on {len(results['sequences'])} sequences in "
-          f"{elapsed:.1f} s; wrote {out / 'results.json'}, {out / 'table2.png'}, "
-          f"{out / 'precision.png'}")
+          f"{elapsed:.1f} s; wrote {out / RESULTS}, {out / TABLE2_PNG}, {out / PRECISION_PNG}")
     return 0
 
 
@@ -87,19 +117,24 @@ def _sweep(args: argparse.Namespace) -> int:
     values = [_value(v.strip()) for v in args.values.split(",") if v.strip()]
     if not values:
         raise HandsimError("VALUES must be a comma-separated list, such as 5,10,15,20,25")
+    if len(set(map(str, values))) != len(values):
+        raise HandsimError(f"VALUES {args.values!r} repeats a value; give each value once")
     for v in values:
         check_trackers([args.tracker], {args.tracker: {args.param: v}})
-    out = Path(args.out)
+    out = _run_folder(args)
     by_value = []
     with _progress(_suite_frames(args.suite) * len(values), f"sweep {args.param}") as bar:
         for v in values:
             sub = out / f"sweep_{args.tracker}_{args.param}_{v}"
             by_value.append(bench(args.suite, [args.tracker], args.jobs, sub, args.resume,
-                                  {args.tracker: {args.param: v}}, progress=bar.update))
+                                  {args.tracker: {args.param: v}}, progress=bar.update,
+                                  force=args.force))
     table, fig3 = report.figure3(args.tracker, args.param, values, by_value)
-    (out / "figure3.json").write_text(json.dumps({"tracker": args.tracker, "param": args.param,
-                                                  "suite": args.suite, **fig3}, indent=1))
-    report.plot_figure3(args.param, fig3, out / "figure3.png")
+    with outputs.atomic(out / "figure3.json") as tmp:
+        tmp.write_text(json.dumps({"tracker": args.tracker, "param": args.param,
+                                   "suite": args.suite, **fig3}, indent=1))
+    with outputs.atomic(out / "figure3.png") as tmp:
+        report.plot_figure3(args.param, fig3, tmp)
     print(table)
     print(f"\nwrote {out / 'figure3.png'}, {out / 'figure3.json'}")
     return 0
@@ -109,6 +144,10 @@ def _track(args: argparse.Namespace) -> int:
     from tracker.live.loop import parse_init, track
     from tracker.live.sources import SourceError
 
+    source = Path(args.source)
+    outs = {"--out": outputs.output_file("--out", args.out),
+            "--video": args.video and outputs.output_file("--video", args.video, (".mp4",))}
+    outputs.check_distinct({"--source": source if source.exists() else None}, outs)
     try:
         init = parse_init(args.init)
         view = None
@@ -122,16 +161,15 @@ def _track(args: argparse.Namespace) -> int:
                                    f"{exc.strerror}; try --port") from None
             print(f"live view: {view.url}", flush=True)
         try:
-            summary = track(args.source, Path(args.out), args.tracker, init,
-                            Path(args.video) if args.video else None, view,
-                            announce=lambda s: print(s, flush=True))
+            summary = track(args.source, outs["--out"], args.tracker, init, outs["--video"],
+                            view, announce=lambda s: print(s, flush=True))
         finally:
             if view is not None:
                 view.close()
     except (SourceError, ValueError) as exc:
         raise HandsimError(str(exc)) from None
     print(summary.line())
-    return 0
+    return EXIT_INTERRUPTED if summary.interrupted else 0
 
 
 def _score(args: argparse.Namespace) -> int:
@@ -145,7 +183,7 @@ def _score(args: argparse.Namespace) -> int:
         print(json.dumps(run))
     else:
         for key in ("sequence", "tracker", "frames", "start", "tracked_frames",
-                    "on_hand_fraction", "precision_20px", "mean_center_error_px",
+                    "judged_frames", "on_hand_fraction", "precision_20px", "mean_center_error_px",
                     "ms_per_frame", "lost_at", "lost_cause"):
             print(f"{key:22s} {run[key]}")
     return 0
@@ -171,12 +209,35 @@ def _positive(text: str) -> int:
     return value
 
 
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if not 0 <= value <= MAX_SEED:
+        raise argparse.ArgumentTypeError(f"must be a whole number from 0 to {MAX_SEED}, "
+                                         f"got {text!r}")
+    return value
+
+
+def _port(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if not 1 <= value <= 65535:
+        raise argparse.ArgumentTypeError(f"must be a port number from 1 to 65535, got {text!r}")
+    return value
+
+
 def _run_options(p: argparse.ArgumentParser) -> None:
     """The options bench and sweep share."""
     p.add_argument("--suite", default="quick", help="quick, table1, extra, or a folder of .toml")
     p.add_argument("--jobs", type=_positive, default=None, help="processes (default: all cores)")
     p.add_argument("--out", default="results", help="output folder (default: ./results)")
     p.add_argument("--resume", action="store_true", help="keep the runs already in --out")
+    p.add_argument("--force", action="store_true",
+                   help="replace the results of another run in --out")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -206,7 +267,7 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--video", default=None, help="also write an annotated video (.mp4)")
     t.add_argument("--view", action="store_true", help="serve a live view over HTTP")
     t.add_argument("--host", default="127.0.0.1", help="view address (default: loopback)")
-    t.add_argument("--port", type=int, default=8765, help="view port (default: 8765)")
+    t.add_argument("--port", type=_port, default=8765, help="view port (default: 8765)")
     t.set_defaults(func=_track)
     s = sub.add_parser("score", help="score a tracker on an annotated clip")
     s.add_argument("--video", required=True, help="clip.mp4 or frames_dir/")
@@ -217,7 +278,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.set_defaults(func=_score)
     r = sub.add_parser("render", help="render a scenario to a video with ground truth")
     r.add_argument("scenario", help="a shipped name (quick/001, table1/011-3) or a .toml path")
-    r.add_argument("--seed", type=int, default=None, help="episode seed (default: the file's)")
+    r.add_argument("--seed", type=_seed, default=None, help="episode seed (default: the file's)")
     r.add_argument("--out", required=True, help="output video (.mp4)")
     r.add_argument("--truth", required=True, help="output ground truth (.csv)")
     r.add_argument("--preview", default=None, help="output contact sheet (.png)")
@@ -230,8 +291,13 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _terminate(signum, frame) -> None:
+    raise KeyboardInterrupt  # SIGTERM stops a command as Ctrl-C does: what finished is saved
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    previous = signal.signal(signal.SIGTERM, _terminate)
     try:
         return args.func(args)
     except HandsimError as exc:
@@ -240,7 +306,12 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("handtrack: interrupted; what finished is saved (bench and sweep: rerun with "
               "--resume)", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:  # the reader (``| head``) has gone: stop quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_BROKEN_PIPE
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

@@ -93,6 +93,8 @@ class HandTrackingEnv(gym.Env):
 
     # -- Gymnasium API --------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        if options:  # none are defined yet: an ignored option would be a silent mistake
+            raise HandsimError(f"reset() takes no options on this env, got {sorted(options)}")
         super().reset(seed=seed)
         self._scene = Scene(self.scenario, self.np_random)
         self._renderer = Renderer(self._scene, self.np_random)
@@ -147,10 +149,18 @@ class HandTrackingEnv(gym.Env):
                 self._renderer.label_image(self._layer))
 
     def hand_contains(self, points: np.ndarray) -> np.ndarray:
-        """(N,) bool: which (N, 2) points [px] fall on a hand pixel of the current frame."""
+        """(N,) bool: which (N, 2) points [px] fall on a hand pixel of the current frame.
+
+        A point with a NaN or infinite coordinate is on no pixel (False).
+        """
         if self._scene is None:
             raise HandsimError("call reset() before hand_contains()")
-        return np.array([gt.on_hand(self._truth, p) for p in np.asarray(points, float)], bool)
+        pts = _real_array(points, "points")
+        if pts.ndim != 2 or pts.shape[1] != 2:
+            raise HandsimError(f"points must be an (N, 2) array of (x, y) pixels, got shape "
+                               f"{pts.shape}")
+        return np.array([bool(np.all(np.isfinite(p))) and gt.on_hand(self._truth, p)
+                         for p in pts], bool)
 
     # -- internals ------------------------------------------------------------------------------
     def _observe(self) -> np.ndarray:
@@ -171,8 +181,8 @@ class HandTrackingEnv(gym.Env):
 
     def _check_action(self, action) -> np.ndarray:
         try:
-            point = np.asarray(action, dtype=np.float64).reshape(-1)
-        except (TypeError, ValueError):
+            point = _real_array(action, "action").reshape(-1)
+        except HandsimError:
             point = np.array([math.nan])
         if point.shape != (2,) or not np.all(np.isfinite(point)) or \
                 not (0 <= point[0] <= FRAME_W and 0 <= point[1] <= FRAME_H):
@@ -197,3 +207,14 @@ class HandTrackingEnv(gym.Env):
             "scenario": self.scenario.name,
             "type": self.scenario.type,
         }
+
+
+def _real_array(values, name: str) -> np.ndarray:
+    """``values`` as a float64 array if they are real numbers (not strings, complex or bool)."""
+    try:
+        a = np.asarray(values)
+    except (TypeError, ValueError):  # ragged nesting
+        a = np.asarray(None)
+    if a.dtype.kind not in "iuf":
+        raise HandsimError(f"{name} must be real numbers, got {values!r}")
+    return a.astype(np.float64)

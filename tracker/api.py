@@ -34,14 +34,20 @@ class TrackResult:
     lost: bool
 
 
+#: Smallest frame side [px] every tracker handles: KLT's sub-pixel refinement needs at least
+#: twice its 5 px half-window plus 5 (cv2.cornerSubPix asserts otherwise).
+MIN_FRAME_PX = 16
+
+
 def check_frame(frame: object, shape: tuple[int, ...] | None = None) -> np.ndarray:
     """The frame as an array, or ``ValueError`` if it is not RGB uint8 (of ``shape``)."""
     if not isinstance(frame, np.ndarray):
         raise ValueError(f"frame must be a numpy array (H, W, 3) uint8 RGB, got {type(frame)}")
     if frame.dtype != np.uint8:
         raise ValueError(f"frame must have dtype uint8, got {frame.dtype}")
-    if frame.ndim != 3 or frame.shape[2] != 3 or frame.shape[0] < 8 or frame.shape[1] < 8:
-        raise ValueError(f"frame must have shape (H, W, 3) with H, W >= 8, got {frame.shape}")
+    if frame.ndim != 3 or frame.shape[2] != 3 or min(frame.shape[:2]) < MIN_FRAME_PX:
+        raise ValueError(f"frame must have shape (H, W, 3) with H, W >= {MIN_FRAME_PX}, "
+                         f"got {frame.shape}")
     if shape is not None and frame.shape != shape:
         raise ValueError(f"frame size changed: init had {shape}, got {frame.shape}; "
                          "call init() again for a new size")

@@ -11,6 +11,8 @@ import dataclasses
 import math
 from typing import Any
 
+import numpy as np
+
 
 def rng_field(lo: float, hi: float, default: Any, doc: str = "") -> Any:
     return dataclasses.field(default=default, metadata={"range": (lo, hi), "doc": doc})
@@ -20,16 +22,29 @@ def choice_field(default: str, *choices: str) -> Any:
     return dataclasses.field(default=default, metadata={"choices": (default, *choices)})
 
 
+def _is_int_field(f: dataclasses.Field) -> bool:
+    return f.type in (int, "int")
+
+
 def check(params: Any) -> None:
-    """Raise ``ValueError`` for the first field of ``params`` outside its declared range."""
+    """Raise ``ValueError`` for the first field of ``params`` outside its declared range.
+
+    Fields declared ``int`` take whole numbers only (``n_nby=5.5`` is an error, not a crash in
+    ``update``); every field is checked before any check across fields, so an error names the
+    parameter that is wrong.
+    """
     name = type(params).__name__
     for f in dataclasses.fields(params):
         value = getattr(params, f.name)
         if "range" in f.metadata:
             lo, hi = f.metadata["range"]
-            ok = isinstance(value, int | float) and not isinstance(value, bool) \
-                and math.isfinite(value) and lo <= value <= hi
-            if not ok:
+            number = isinstance(value, int | float | np.integer | np.floating) \
+                and not isinstance(value, bool | np.bool_)
+            if _is_int_field(f) and not (isinstance(value, int | np.integer)
+                                         and not isinstance(value, bool)):
+                raise ValueError(f"{name}.{f.name} must be a whole number in [{lo}, {hi}], "
+                                 f"got {value!r}")
+            if not (number and math.isfinite(value) and lo <= value <= hi):
                 raise ValueError(f"{name}.{f.name} must be in [{lo}, {hi}], got {value!r}")
         if "choices" in f.metadata and value not in f.metadata["choices"]:
             raise ValueError(f"{name}.{f.name} must be one of "

@@ -21,11 +21,13 @@ from pathlib import Path
 import numpy as np
 
 from handsim.errors import HandsimError
-from handsim.eval import paper, score
+from handsim.eval import paper, results, score
+from handsim.eval.outputs import atomic
+from handsim.eval.results import RESULTS
 from handsim.world.scenario import SUITES, load_scenario, scenario_names
 
-RESULTS = "results.json"
 POLL_S = 0.2  # [s] how often the main process looks up from waiting for workers
+ORPHAN_POLL_S = 0.5  # [s] how often a worker checks that its parent is alive
 
 
 def suite_scenarios(suite: str) -> list[str]:
@@ -45,8 +47,14 @@ def suite_scenarios(suite: str) -> list[str]:
 
 
 def check_trackers(names: Sequence[str], params: Mapping[str, dict] | None = None) -> None:
+    """One-line errors for an empty or repeated tracker list, unknown names, bad parameters."""
     import tracker
 
+    if not names:
+        raise HandsimError(f"no tracker given; name one or more of {', '.join(tracker.names())}")
+    repeated = sorted({n for n in names if list(names).count(n) > 1})
+    if repeated:
+        raise HandsimError(f"tracker {repeated[0]!r} is named twice; name each tracker once")
     for n in names:
         if n not in tracker.names():
             raise HandsimError(f"unknown tracker {n!r}; choose from {', '.join(tracker.names())}")
@@ -108,13 +116,23 @@ def run_sequence(scenario: str, trackers: Sequence[str],
     return runs
 
 
-def _worker_init() -> None:
+def _worker_init(parent: int) -> None:
     import signal
+    import threading
 
     import cv2
 
     cv2.setNumThreads(1)  # one process per core: OpenCV's own threads would only contend
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the main process's to handle
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    threading.Thread(target=_exit_with_parent, args=(parent,), daemon=True).start()
+
+
+def _exit_with_parent(parent: int) -> None:
+    """End this worker once its parent is gone (killed with SIGKILL, it cannot stop us)."""
+    while os.getppid() == parent:
+        time.sleep(ORPHAN_POLL_S)
+    os._exit(1)
 
 
 def _run_job(job: tuple) -> tuple[int, list[dict]]:
@@ -134,6 +152,8 @@ def assemble(suite: str, trackers: Sequence[str], sequences: list[dict], runs: l
         by_type[r["tracker"]][r["type"]] += r["tracked_frames"]
     frames = {ty: sum(s["frames"] for s in sequences if s["type"] == ty) for ty in types}
     return {
+        "schema_version": results.SCHEMA_VERSION,
+        "run": results.identity(suite, trackers, params or {}, sequences),
         "suite": suite,
         "trackers": list(trackers),
         "params": {t: dict((params or {}).get(t, {})) for t in trackers},
@@ -148,39 +168,44 @@ def assemble(suite: str, trackers: Sequence[str], sequences: list[dict], runs: l
 
 def write_json(path: Path, data: dict) -> None:
     """Write atomically: an interrupted write leaves the previous file whole."""
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(data, indent=1))
-    os.replace(tmp, path)
+    with atomic(path) as tmp:
+        tmp.write_text(json.dumps(data, indent=1))
 
 
-def _previous(path: Path, suite: str) -> list[dict]:
-    if not path.is_file():
-        return []
-    try:
-        data = json.loads(path.read_text())
-    except json.JSONDecodeError:
-        raise HandsimError(f"{path} is not valid JSON; delete it or run without --resume") \
-            from None
-    if data.get("suite") != suite:
-        raise HandsimError(f"{path} holds suite {data.get('suite')!r}, not {suite!r}; use "
-                           "another --out or run without --resume")
-    return list(data.get("runs", []))
+def load_suite(suite: str) -> tuple[list[str], list]:
+    """The suite's scenario specs and scenarios; two with one name would collide in results."""
+    names = suite_scenarios(suite)
+    scenarios = [load_scenario(n) for n in names]
+    first: dict[str, str] = {}
+    for spec, s in zip(names, scenarios, strict=True):
+        if s.name in first:
+            raise HandsimError(f"{first[s.name]} and {spec} are both named {s.name!r}; give each "
+                               "scenario its own name (the name key, or the file name)")
+        first[s.name] = spec
+    return names, scenarios
 
 
 def bench(suite: str = "quick", trackers: Sequence[str] = ("htfoa", "fof", "msepf", "camshift"),
           jobs: int | None = None, out: Path = Path("results"), resume: bool = False,
           params: Mapping[str, dict] | None = None,
-          progress: Callable[[int], None] | None = None) -> dict:
-    """Run the bench, writing ``out/results.json`` as sequences finish; returns the results."""
+          progress: Callable[[int], None] | None = None, force: bool = False) -> dict:
+    """Run the bench, writing ``out/results.json`` as sequences finish; returns the results.
+
+    An ``out`` holding another run's results is refused unless ``force`` (which replaces them);
+    ``resume`` keeps the runs already saved for this very run.
+    """
     trackers = list(trackers)
     check_trackers(trackers, params)
-    names = suite_scenarios(suite)
-    scenarios = [load_scenario(n) for n in names]
-    sequences = [{"name": s.name, "type": s.type, "frames": s.frames} for s in scenarios]
-    out.mkdir(parents=True, exist_ok=True)
+    names, scenarios = load_suite(suite)
+    sequences = [{"name": s.name, "type": s.type, "frames": s.frames, "seed": s.seed}
+                 for s in scenarios]
     path = out / RESULTS
-    runs = [r for r in (_previous(path, suite) if resume else [])
-            if r["tracker"] in trackers and r["sequence"] in {s.name for s in scenarios}]
+    run = results.identity(suite, trackers, params or {}, sequences)
+    runs = results.previous_runs(path, run, resume, force)
+    out.mkdir(parents=True, exist_ok=True)
+    if force:  # the replaced run's pictures must not stand beside the new results
+        for name in (RESULTS, *results.PICTURES):
+            (out / name).unlink(missing_ok=True)
     done = {(r["sequence"], r["tracker"]) for r in runs}
     todo = []
     for name, s in zip(names, scenarios, strict=True):
@@ -201,13 +226,14 @@ def bench(suite: str = "quick", trackers: Sequence[str] = ("htfoa", "fof", "msep
         # Longest first, so that the last sequence to finish is a short one.
         work = [(name, missing, frames, params)
                 for name, missing, frames in sorted(todo, key=lambda t: -t[2])]
-        pool = get_context("spawn").Pool(jobs, initializer=_worker_init)
+        pool = get_context("spawn").Pool(jobs, initializer=_worker_init,
+                                          initargs=(os.getpid(),))
         try:
-            results = pool.imap_unordered(_run_job, work)
+            finished = pool.imap_unordered(_run_job, work)
             for _ in work:
                 while True:  # a wait with a timeout, so that Ctrl-C gets through at once
                     try:
-                        frames, done_runs = results.next(timeout=POLL_S)
+                        frames, done_runs = finished.next(timeout=POLL_S)
                         break
                     except multiprocessing.TimeoutError:
                         continue

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import csv
 from collections.abc import Callable
 from pathlib import Path
@@ -10,7 +11,8 @@ import cv2
 import numpy as np
 
 from handsim.errors import HandsimError
-from handsim.eval.masks import save_masks
+from handsim.eval.masks import MaskWriter
+from handsim.eval.outputs import atomic
 from handsim.eval.truthfile import TRUTH_HEADER, truth_row
 
 #: Contact sheet: thumbnails per row, rows, thumbnail width [px].
@@ -19,8 +21,6 @@ SHEET_COLS, SHEET_ROWS, THUMB_W = 4, 3, 320
 
 def open_video(path: Path, fps: float, size: tuple[int, int]) -> cv2.VideoWriter:
     """An mp4v writer (OpenCV's wheels carry no H.264 encoder); errors name the problem."""
-    if not path.parent.exists():
-        raise HandsimError(f"cannot write {path}: folder {path.parent} does not exist")
     writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps, size)
     if not writer.isOpened():
         raise HandsimError(f"cannot write video {path}: use a .mp4 name in a writable folder")
@@ -54,53 +54,58 @@ def render_clip(env, seed: int, out: Path, truth: Path, preview: Path | None,
                 masks: Path | None = None) -> dict:
     """Roll ``env`` through its scenario, writing video, truth CSV and optional contact sheet.
 
-    ``frames_dir`` also receives every frame as a lossless PNG (``000000.png`` ...) and
-    ``masks`` the hand masks (:func:`handsim.eval.masks.save_masks`), for exact scoring.
+    ``frames_dir`` (a new or empty folder) also receives every frame as a lossless PNG
+    (``000000.png`` ...) and ``masks`` the hand masks (:class:`handsim.eval.masks.MaskWriter`,
+    streamed), for exact scoring. Every output is written under a temporary name and renamed
+    into place once the whole clip is rendered: an interrupted render leaves no output at all.
 
     The action each step is the previous frame's true centroid (or the image centre), so the
     clip is the scenario's, whatever tracker may later watch it.
     """
     scenario = env.unwrapped.scenario
-    for p in (truth, preview, masks, frames_dir):
-        if p is not None and not p.parent.exists():
-            raise HandsimError(f"cannot write {p}: folder {p.parent} does not exist")
-    if frames_dir is not None:
-        frames_dir.mkdir(exist_ok=True)
-    hand_masks = []
-    writer = open_video(out, scenario.camera.fps, (env.observation_space.shape[1],
-                                                   env.observation_space.shape[0]))
+    h, w = env.observation_space.shape[:2]
     shown, picked = sheet_frames(scenario.frames), []
     over_face = 0
-    try:
-        with truth.open("w", newline="") as fh:
-            rows = csv.writer(fh)
-            rows.writerow(TRUTH_HEADER)
-            obs, info = env.reset(seed=seed)
-            for frame in range(scenario.frames):
-                if frame:
-                    c = info["hand_centroid"]
-                    action = c if np.all(np.isfinite(c)) else np.array([320.0, 240.0])
-                    obs, _, _, _, info = env.step(action.astype(np.float32))
-                bgr = cv2.cvtColor(obs, cv2.COLOR_RGB2BGR)
-                writer.write(bgr)
-                if frames_dir is not None:
-                    cv2.imwrite(str(frames_dir / f"{frame:06d}.png"), bgr)
-                if masks is not None:
-                    hand_masks.append(env.unwrapped.ground_truth()[0])
-                rows.writerow(truth_row(frame, info))
-                fh.flush()
-                over_face += info["over_face"]
-                if frame in shown:
-                    picked.append((frame, obs))
-                if progress:
-                    progress(1)
-    finally:
-        writer.release()
-    if masks is not None:
-        save_masks(masks, hand_masks)
-    if preview is not None:
-        if not cv2.imwrite(str(preview), cv2.cvtColor(contact_sheet(picked), cv2.COLOR_RGB2BGR)):
-            raise HandsimError(f"cannot write contact sheet {preview}: use a .png name")
+    with contextlib.ExitStack() as stack:
+        tmp_out = stack.enter_context(atomic(out))
+        tmp_truth = stack.enter_context(atomic(truth))
+        tmp_frames = stack.enter_context(atomic(frames_dir)) if frames_dir else None
+        tmp_masks = stack.enter_context(atomic(masks)) if masks else None
+        if tmp_frames is not None:
+            tmp_frames.mkdir()
+        mask_writer = MaskWriter(tmp_masks, scenario.frames, (h, w)) if masks else None
+        writer = open_video(tmp_out, scenario.camera.fps, (w, h))
+        try:
+            with tmp_truth.open("w", newline="") as fh:
+                rows = csv.writer(fh)
+                rows.writerow(TRUTH_HEADER)
+                obs, info = env.reset(seed=seed)
+                for frame in range(scenario.frames):
+                    if frame:
+                        c = info["hand_centroid"]
+                        action = c if np.all(np.isfinite(c)) else np.array([w / 2, h / 2])
+                        obs, _, _, _, info = env.step(action.astype(np.float32))
+                    bgr = cv2.cvtColor(obs, cv2.COLOR_RGB2BGR)
+                    writer.write(bgr)
+                    if tmp_frames is not None:
+                        cv2.imwrite(str(tmp_frames / f"{frame:06d}.png"), bgr)
+                    if mask_writer is not None:
+                        mask_writer.write(env.unwrapped.ground_truth()[0])
+                    rows.writerow(truth_row(frame, info))
+                    over_face += info["over_face"]
+                    if frame in shown:
+                        picked.append((frame, obs))
+                    if progress:
+                        progress(1)
+        finally:
+            writer.release()
+            if mask_writer is not None:
+                mask_writer.close()
+        if preview is not None:
+            with atomic(preview) as tmp_preview:
+                sheet = cv2.cvtColor(contact_sheet(picked), cv2.COLOR_RGB2BGR)
+                if not cv2.imwrite(str(tmp_preview), sheet):
+                    raise HandsimError(f"cannot write contact sheet {preview}: use a .png name")
     return {"frames": scenario.frames, "over_face_frames": over_face,
             "seconds": scenario.frames / scenario.camera.fps}
 

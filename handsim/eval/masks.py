@@ -1,11 +1,14 @@
 """Hand-mask files: the exact per-frame masks ``handtrack render --masks`` writes for scoring.
 
-(N, H, W) bool masks, bit-packed along x and compressed (``.npz``): a 640x480 mask is 38 kB
-packed. Reading keeps them packed and looks up one pixel at a time.
+(N, H, W) bool masks, bit-packed along x and compressed (``.npz`` with ``bits`` and ``shape``):
+a 640x480 mask is 38 kB packed. :class:`MaskWriter` streams them to disk frame by frame (a long
+clip never sits in memory); reading keeps them packed and looks up one pixel at a time.
 """
 
 from __future__ import annotations
 
+import io
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -13,10 +16,51 @@ import numpy as np
 from handsim.errors import HandsimError
 
 
+class MaskWriter:
+    """Writes ``n`` masks of ``(h, w)`` to ``path`` as they come, in ``np.load``'s npz format.
+
+    The packed array is one zip member whose ``.npy`` header states the final shape up front;
+    The file is complete only once exactly ``n`` masks were written and :meth:`close` ran;
+    callers write it under a temporary name and keep it only then.
+    """
+
+    def __init__(self, path: Path, n: int, shape: tuple[int, int]) -> None:
+        self.n, self.shape, self.written = n, tuple(shape), 0
+        self._zip = zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED)
+        self._bits = self._zip.open("bits.npy", "w", force_zip64=True)
+        header = {"descr": "|u1", "fortran_order": False,
+                  "shape": (n, shape[0], (shape[1] + 7) // 8)}
+        np.lib.format.write_array_header_1_0(self._bits, header)
+
+    def write(self, mask: np.ndarray) -> None:
+        mask = np.asarray(mask, bool)
+        if mask.shape != self.shape or self.written >= self.n:
+            raise ValueError(f"mask {self.written}: expected at most {self.n} masks of "
+                             f"{self.shape}, got {mask.shape}")
+        self._bits.write(np.packbits(mask, axis=-1).tobytes())
+        self.written += 1
+
+    @property
+    def complete(self) -> bool:
+        return self.written == self.n
+
+    def close(self) -> None:
+        """Finish the file (an incomplete one lacks ``shape`` and will not load)."""
+        self._bits.close()
+        if self.complete:
+            buf = io.BytesIO()
+            np.save(buf, np.array((self.n, *self.shape)))
+            self._zip.writestr("shape.npy", buf.getvalue())
+        self._zip.close()
+
+
 def save_masks(path: Path, masks: list[np.ndarray]) -> None:
-    """(N, H, W) bool masks, bit-packed and compressed."""
-    stack = np.asarray(masks, bool)
-    np.savez_compressed(path, bits=np.packbits(stack, axis=-1), shape=np.array(stack.shape))
+    """(N, H, W) bool masks, bit-packed and compressed, in one call."""
+    masks = list(masks)
+    writer = MaskWriter(path, len(masks), np.shape(masks[0]))
+    for m in masks:
+        writer.write(m)
+    writer.close()
 
 
 class PackedMasks:
@@ -37,9 +81,16 @@ class PackedMasks:
 
 
 def load_masks(path: Path) -> PackedMasks:
+    """The masks of ``path``, checked for a consistent shape; one-line errors otherwise."""
     try:
-        with np.load(path) as data:
-            return PackedMasks(data["bits"], tuple(int(v) for v in data["shape"]))
-    except (OSError, KeyError, ValueError):
+        with np.load(path, allow_pickle=False) as data:
+            bits = data["bits"]
+            shape = tuple(int(v) for v in data["shape"])
+    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
         raise HandsimError(f"cannot read masks {path}: write them with handtrack render "
                            "--masks") from None
+    if len(shape) != 3 or bits.dtype != np.uint8 or bits.shape != (shape[0], shape[1],
+                                                                     (shape[2] + 7) // 8):
+        raise HandsimError(f"masks {path} are inconsistent (bits {bits.shape}, shape {shape}); "
+                           "write them again with handtrack render --masks")
+    return PackedMasks(bits, shape)

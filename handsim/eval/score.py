@@ -1,10 +1,12 @@
 """Scoring a tracker against ground truth, the way the paper's Table 2 was scored by eye.
 
 Pure functions on per-frame arrays. The tracker starts from the true box at the first frame
-where the hand is fully visible (the paper leaves detection out of its lengths); its tracking
-length is the number of frames from that start until its centroid first leaves the hand mask
-(wrist and arm skin are not hand) or it declares itself lost. The start frame counts: a tracker
-that is off the hand at the first update has tracked 1 frame.
+where the hand is fully visible (the paper leaves detection out of its lengths). A frame is
+*judged* when the truth sees the hand in it; frames without the target (the hand out of view, a
+blank row in a real clip's truth) are not judged and never count as losses. The run ends at the
+first judged frame where the tracker's centroid is off the hand mask (wrist and arm skin are not
+hand) or it has declared itself lost; its tracking length is the judged frames before that. The
+start frame counts: a tracker off the hand at its first judged update has tracked 1 frame.
 """
 
 from __future__ import annotations
@@ -29,15 +31,31 @@ def start_frame(visible: np.ndarray) -> int | None:
     return int(full[0]) if len(full) else None
 
 
-def tracking_length(on_target: np.ndarray, start: int) -> int:
-    """Frames from ``start`` until ``on_target`` is first False (the start frame included).
+def judged_frames(visible: np.ndarray, truth_centroids: np.ndarray) -> np.ndarray:
+    """(N,) bool: frames whose truth sees the target (some of it visible, a finite centroid)."""
+    c = np.asarray(truth_centroids, float)
+    return (np.nan_to_num(np.asarray(visible, float)) > 0) & np.isfinite(c).all(axis=1)
+
+
+def first_loss(on_target: np.ndarray, judged: np.ndarray, start: int) -> int | None:
+    """The first judged frame after ``start`` where ``on_target`` is False, or None."""
+    miss = ~np.asarray(on_target, bool) & np.asarray(judged, bool)
+    after = np.flatnonzero(miss[start + 1:])
+    return int(after[0]) + start + 1 if len(after) else None
+
+
+def tracking_length(on_target: np.ndarray, start: int, judged: np.ndarray | None = None) -> int:
+    """Judged frames from ``start`` until the first judged miss (the start frame included).
 
     ``on_target[k]`` says the tracker's output at frame k is on the hand (and not lost); the
     start frame itself is on target by construction (the tracker starts from the true box).
+    Without ``judged`` every frame is judged.
     """
-    after = np.asarray(on_target[start + 1:], bool)
-    misses = np.flatnonzero(~after)
-    return int(misses[0]) + 1 if len(misses) else len(after) + 1
+    judged = np.ones(len(on_target), bool) if judged is None else np.asarray(judged, bool)
+    judged = judged.copy()
+    judged[start] = True
+    end = first_loss(on_target, judged, start)
+    return int(np.count_nonzero(judged[start:end]))
 
 
 def centre_errors(centroids: np.ndarray, truth: np.ndarray) -> np.ndarray:
@@ -87,19 +105,25 @@ def score_run(*, start: int, centroids: np.ndarray, on_hand: np.ndarray, lost: n
               truth_centroids: np.ndarray, visible: np.ndarray, over_face: np.ndarray,
               speed: np.ndarray, posture: Sequence[str], light: np.ndarray,
               seconds: float) -> dict:
-    """All per-run metrics of one tracker on one sequence (arrays indexed by frame)."""
+    """All per-run metrics of one tracker on one sequence (arrays indexed by frame).
+
+    Rates (on-hand fraction, precision, centre error) are over the judged frames from the start.
+    """
     on_target = np.asarray(on_hand, bool) & ~np.asarray(lost, bool)
-    length = tracking_length(on_target, start)
+    judged = judged_frames(visible, truth_centroids)
+    judged[start] = True
+    length = tracking_length(on_target, start, judged)
+    lost_at = first_loss(on_target, judged, start)
     n = len(on_hand)
     errors = centre_errors(centroids, truth_centroids)[start:]
-    errors[np.asarray(visible)[start:] <= 0] = np.nan
-    lost_at = start + length if start + length < n else None
+    errors[~judged[start:]] = np.nan
     updates = max(n - start - 1, 1)
     return {
         "frames": n,
         "start": start,
         "tracked_frames": length,
-        "on_hand_fraction": round(float(np.mean(on_target[start:])), 6),
+        "judged_frames": int(np.count_nonzero(judged[start:])),
+        "on_hand_fraction": round(float(np.mean(on_target[start:][judged[start:]])), 6),
         "precision_20px": round(precision(errors), 6),
         "precision_curve": [round(float(v), 4) for v in precision_curve(errors, CURVE_PX)],
         "mean_center_error_px": round(float(np.nanmean(errors)), 3)

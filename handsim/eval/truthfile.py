@@ -4,7 +4,9 @@ Our CSV (as ``handtrack render`` writes it): a header ``frame,cx,cy,x,y,w,h,visi
 row per frame: the hand centroid [px], its box [px] and its visible fraction, position fields
 empty where the hand is not visible. The scorer reads the same format for real clips. OTB: one
 ``x,y,w,h`` box a line, separated by commas, tabs or spaces; the centroid is the box centre, and
-a box of zero or NaN size marks a frame without the target. Errors name the file and the line.
+a box of zero or NaN size marks a frame without the target. In both, a row without a usable
+box (empty, NaN, zero size, or ``visible`` 0) is a gap in the truth: that frame is not judged.
+Errors name the file and the line.
 """
 
 from __future__ import annotations
@@ -47,8 +49,12 @@ def read_truth(path: Path) -> Truth:
     path = Path(path)
     if not path.is_file():
         raise HandsimError(f"truth file {path} does not exist")
-    lines = path.read_text().splitlines()
-    if not lines:
+    try:
+        lines = path.read_bytes().decode("utf-8-sig").splitlines()
+    except UnicodeDecodeError:
+        raise HandsimError(f"truth file {path} is not a text file (not UTF-8); give our CSV or "
+                           "OTB's groundtruth_rect.txt") from None
+    if not any(line.strip() for line in lines):
         raise HandsimError(f"truth file {path} is empty")
     if lines[0].strip().split(",")[0] == "frame":
         return _ours(path, lines)
@@ -71,9 +77,19 @@ def _ours(path: Path, lines: list[str]) -> Truth:
         values = [_number(c, where) for c in cells]
         if values[0] != len(rows):
             raise HandsimError(f"{where}: frame {cells[0]} out of order, expected {len(rows)}")
+        if not 0 <= values[7] <= 1:
+            raise HandsimError(f"{where}: visible must be a fraction from 0 to 1 (0: no hand), "
+                               f"got {cells[7].strip()!r}")
         rows.append(values)
+    if not rows:
+        raise HandsimError(f"truth file {path} has a header but no rows")
     a = np.array(rows, float).reshape(-1, len(TRUTH_HEADER))
-    return Truth(a[:, 1:3], a[:, 3:7], np.nan_to_num(a[:, 7]))
+    box, centroid = a[:, 3:7], a[:, 1:3]
+    # A row without a usable box is a gap in the truth (the frame is not judged), not an error.
+    present = (a[:, 7] > 0) & np.isfinite(box).all(1) & (box[:, 2] > 0) & (box[:, 3] > 0)
+    centroid = np.where(np.isfinite(centroid), centroid, box[:, :2] + box[:, 2:] / 2)
+    box[~present], centroid[~present] = np.nan, np.nan
+    return Truth(centroid, box, np.where(present, a[:, 7], 0.0))
 
 
 def _otb(path: Path, lines: list[str]) -> Truth:
@@ -86,6 +102,8 @@ def _otb(path: Path, lines: list[str]) -> Truth:
         if len(parts) != 4:
             raise HandsimError(f"{where}: expected 4 numbers x,y,w,h, got {line.strip()!r}")
         boxes.append([_number(p, where) for p in parts])
+    if not boxes:
+        raise HandsimError(f"truth file {path} has no boxes")
     b = np.array(boxes, float).reshape(-1, 4)
     present = np.isfinite(b).all(1) & (b[:, 2] > 0) & (b[:, 3] > 0)
     b[~present] = np.nan

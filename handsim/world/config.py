@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 import types
 import typing
 from collections.abc import Mapping
@@ -18,7 +19,10 @@ from handsim.errors import ScenarioError
 
 
 def bounded(lo: float, hi: float, **kw: Any) -> dict[str, Any]:
-    """Field metadata: numeric value (or every element of a tuple) within [lo, hi]."""
+    """Field metadata: numeric value (or every element of a tuple) within [lo, hi].
+
+    ``ordered=True`` on a ``(low, high)`` pair also requires low <= high.
+    """
     return {"range": (lo, hi), **kw}
 
 
@@ -61,6 +65,15 @@ def build(
         raise ScenarioError(f"{where}: {exc}") from None
 
 
+def check_fields(obj: Any) -> None:
+    """Validate a config dataclass made in Python (not read from TOML) as :func:`build` would:
+    types, ranges and choices of its own fields (nested dataclasses check themselves)."""
+    hints = typing.get_type_hints(type(obj))
+    for f in dataclasses.fields(obj):
+        if f.init and not dataclasses.is_dataclass(hints[f.name]):
+            _convert(hints[f.name], getattr(obj, f.name), f.metadata, type(obj).__name__, f.name)
+
+
 def _convert(tp: Any, value: Any, meta: Mapping[str, Any], where: str, key: str) -> Any:
     origin = typing.get_origin(tp)
     if dataclasses.is_dataclass(tp):
@@ -78,9 +91,13 @@ def _convert(tp: Any, value: Any, meta: Mapping[str, Any], where: str, key: str)
         if len(value) != n:
             raise ScenarioError(f"{where}: '{key}' must have {n} elements, got {len(value)}")
         elem = args[0] if args[-1] is Ellipsis else None
-        return tuple(
+        out = tuple(
             _convert(elem or args[i], v, meta, where, f"{key}[{i}]") for i, v in enumerate(value)
         )
+        if meta.get("ordered") and list(out) != sorted(out):
+            raise ScenarioError(f"{where}: '{key}' is a range [low, high] and needs low <= high, "
+                                f"got {list(value)}")
+        return out
     return _scalar(tp, value, meta, where, key)
 
 
@@ -90,7 +107,7 @@ def _scalar(tp: Any, value: Any, meta: Mapping[str, Any], where: str, key: str) 
             raise ScenarioError(f"{where}: '{key}' must be true or false, got {value!r}")
         return value
     if tp in (int, float):
-        ok = isinstance(value, int | float) and not isinstance(value, bool)
+        ok = isinstance(value, numbers.Real) and not isinstance(value, bool)
         if not ok or (tp is int and not float(value).is_integer()) or not math.isfinite(value):
             kind = "an integer" if tp is int else "a number"
             raise ScenarioError(f"{where}: '{key}' must be {kind}, got {value!r}")

@@ -19,7 +19,7 @@ import numpy as np
 
 from handsim.errors import ScenarioError
 from handsim.world.colour import SKIN_LOCUS_G, SKIN_LOCUS_R, chromaticity, in_skin_locus
-from handsim.world.config import bounded, build, one_of
+from handsim.world.config import bounded, build, check_fields, one_of
 
 #: Peak hand speed of each movement [m/s]. Slow: a hand drifting past the face in 1-3 s, the
 #: paper's slow videos; quick: a sweeping wave or a fast point (a brisk wave peaks near 2 m/s).
@@ -50,6 +50,7 @@ class Person:
     face_height_m: float = field(default=0.22, metadata=bounded(0.17, 0.27))
 
     def __post_init__(self) -> None:
+        check_fields(self)
         if not in_skin_locus(np.asarray(self.skin_rgb)):
             r, g = chromaticity(np.asarray(self.skin_rgb))
             raise ScenarioError(
@@ -67,8 +68,13 @@ class Motion:
     speed: str = field(default="slow", metadata=one_of(*SPEED_BANDS_MPS))
     posture_change: bool = False
     posture: str = field(default="open", metadata=one_of(*POSTURES))  # held / first posture
-    posture_interval_s: tuple[float, float] = field(default=(1.0, 3.0), metadata=bounded(0.2, 30))
-    pause_s: tuple[float, float] | None = field(default=None, metadata=bounded(0.0, 10))  # holds
+    posture_interval_s: tuple[float, float] = field(default=(1.0, 3.0),
+                                                    metadata=bounded(0.2, 30, ordered=True))
+    pause_s: tuple[float, float] | None = field(default=None,
+                                               metadata=bounded(0.0, 10, ordered=True))  # holds
+
+    def __post_init__(self) -> None:
+        check_fields(self)
 
     @property
     def speed_range_mps(self) -> tuple[float, float]:
@@ -81,13 +87,17 @@ class Lighting:
 
     gain: float = field(default=1.0, metadata=bounded(0.1, 2.0))
     gain_end: float | None = field(default=None, metadata=bounded(0.1, 2.0))
-    change_span: tuple[float, float] = field(default=(0.3, 0.7), metadata=bounded(0.0, 1.0))
+    change_span: tuple[float, float] = field(default=(0.3, 0.7),
+                                            metadata=bounded(0.0, 1.0, ordered=True))
     drift: float = field(default=0.03, metadata=bounded(0.0, 0.3))  # slow auto-exposure wander
     flicker: float = field(default=0.01, metadata=bounded(0.0, 0.2))  # mains beat, relative
     temperature_k: float = field(default=4800.0, metadata=bounded(2000, 10000))
     temperature_end_k: float | None = field(default=None, metadata=bounded(2000, 10000))
     azimuth_deg: float = field(default=120.0, metadata=bounded(-360, 360))  # 90: from above
     shading: float = field(default=0.35, metadata=bounded(0.0, 1.0))  # key-light contrast
+
+    def __post_init__(self) -> None:
+        check_fields(self)
 
 
 @dataclass(frozen=True)
@@ -100,6 +110,9 @@ class CameraConfig:
     jpeg_quality: int = field(default=0, metadata=bounded(0, 100))  # 0: no compression
     fps: float = field(default=30.0, metadata=bounded(5, 120))
 
+    def __post_init__(self) -> None:
+        check_fields(self)
+
 
 @dataclass(frozen=True)
 class SceneConfig:
@@ -111,6 +124,9 @@ class SceneConfig:
     clutter: int = field(default=6, metadata=bounded(0, 20))
     distance_m: float = field(default=0.75, metadata=bounded(0.5, 1.2))  # camera to face
     hand_forward_m: float = field(default=0.10, metadata=bounded(0.0, 0.35))  # hand before face
+
+    def __post_init__(self) -> None:
+        check_fields(self)
 
 
 @dataclass(frozen=True)
@@ -128,6 +144,7 @@ class Scenario:
     scene: SceneConfig = SceneConfig()
 
     def __post_init__(self) -> None:
+        check_fields(self)
         bg = self.scene.background
         if bg != "office" and not bg.startswith("photo:"):
             raise ScenarioError(
@@ -157,6 +174,16 @@ def _scenario_root() -> Path:
         if Path(location, PEOPLE_FILE).is_file():
             return Path(location)
     return Path(__file__).resolve().parents[2] / "scenarios"
+
+
+def _text(path: Path) -> str:
+    try:
+        return path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError:
+        raise ScenarioError(f"scenario file {str(path)!r} is not a text file (TOML must be "
+                            "UTF-8)") from None
+    except OSError as exc:
+        raise ScenarioError(f"cannot read scenario file {str(path)!r}: {exc.strerror}") from None
 
 
 def _read_toml(text: str, where: str) -> dict[str, Any]:
@@ -211,7 +238,7 @@ def load_scenario(spec: str | Path | Scenario) -> Scenario:
     if path.suffix == ".toml" or path.exists():
         if not path.is_file():
             raise ScenarioError(f"scenario file {str(path)!r} does not exist")
-        return parse_scenario(_read_toml(path.read_text(), str(path)), str(path), path.stem)
+        return parse_scenario(_read_toml(_text(path), str(path)), str(path), path.stem)
     resource = _scenario_root() / f"{spec}.toml"
     if not resource.is_file():
         raise ScenarioError(

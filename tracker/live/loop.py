@@ -10,6 +10,7 @@ waits for a hand (``init="auto"``) the position fields are empty and ``lost`` is
 from __future__ import annotations
 
 import csv
+import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -17,7 +18,7 @@ from pathlib import Path
 import cv2
 
 import tracker as registry
-from tracker.api import check_box
+from tracker.api import MIN_FRAME_PX, check_box
 from tracker.live.autostart import AutoStart
 from tracker.live.draw import annotate
 from tracker.live.sources import SourceError, open_source
@@ -53,13 +54,19 @@ def track(source: str, out: Path, tracker: str = "htfoa", init: str | tuple = "a
           announce=print) -> Summary:
     """Run ``tracker`` on ``source``; ``view`` is a :class:`tracker.live.view.ViewServer` or None.
 
-    Raises ``SourceError`` or ``ValueError`` (one line each) before any file is created.
+    Raises ``SourceError`` or ``ValueError`` (one line each) before any file is created. The
+    CSV is written in place as frames come (to be read while running); the annotated video
+    under a temporary name, renamed to ``video`` when the run ends.
     """
     t = registry.make(tracker, **(params or {}))
     src = open_source(source)
+    partial = None
     try:
         announce(src.describe())
         size = src.size
+        if min(size) < MIN_FRAME_PX:
+            raise SourceError(f"{src.name} is {size[0]}x{size[1]}: trackers need frames of at "
+                              f"least {MIN_FRAME_PX}x{MIN_FRAME_PX} px")
         start_box = None
         if init != "auto":
             start_box = check_box(init, (size[1], size[0], 3))
@@ -68,13 +75,25 @@ def track(source: str, out: Path, tracker: str = "htfoa", init: str | tuple = "a
                 raise SourceError(f"cannot write {p}: folder {Path(p).parent} does not exist")
         writer = None
         if video is not None:
-            writer = cv2.VideoWriter(str(video), cv2.VideoWriter_fourcc(*"mp4v"), src.fps, size)
+            partial = _partial_name(Path(video))
+            writer = cv2.VideoWriter(str(partial), cv2.VideoWriter_fourcc(*"mp4v"), src.fps,
+                                     size)
             if not writer.isOpened():
                 raise SourceError(f"cannot write video {video}: use a .mp4 name")
         auto = AutoStart(size, src.fps) if init == "auto" else None
-        return _loop(src, t, out, auto, start_box, writer, view)
+        summary = _loop(src, t, out, auto, start_box, writer, view)
+        if partial is not None:  # whole up to the last frame tracked, interrupted or not
+            partial.replace(video)
+        return summary
     finally:
         src.close()
+        if partial is not None:
+            partial.unlink(missing_ok=True)
+
+
+def _partial_name(path: Path) -> Path:
+    """Where the annotated video is written until it is complete (OpenCV needs the suffix)."""
+    return path.with_name(f".{path.stem}.partial-{os.getpid()}{path.suffix}")
 
 
 def _loop(src, t, out: Path, auto, start_box, writer, view) -> Summary:

@@ -110,7 +110,7 @@ def test_sigint_leaves_a_complete_csv(rendered, tmp_path, interruptible):
         time.sleep(0.05)
     proc.send_signal(signal.SIGINT)
     stdout, stderr = proc.communicate(timeout=60)
-    assert proc.returncode == 0, stderr
+    assert proc.returncode == 130, stderr  # as bench and sweep after Ctrl-C
     assert "interrupted" in stdout and "Traceback" not in stderr
     rows = _rows(out)
     assert 20 <= len(rows) - 1 < 400

@@ -1,0 +1,114 @@
+"""The bench's ``results.json``: what makes two runs the same run, and checks of a saved one.
+
+A run is identified by its suite, trackers, tracker parameters, sequences (name, type, frames,
+seed) and scoring criterion. A folder that holds another run's results is never written over
+without ``--force``; ``--resume`` continues only the same run, and only from a file that passes
+:func:`validate` (schema, keys, and values a real run can have).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+from handsim.errors import HandsimError
+
+SCHEMA_VERSION = 2
+RESULTS = "results.json"
+#: The pictures drawn from a run's results, beside them.
+TABLE2_PNG, PRECISION_PNG = "table2.png", "precision.png"
+PICTURES = (TABLE2_PNG, PRECISION_PNG)
+#: The one criterion so far: the output pixel lies on the hand mask.
+CRITERION = "mask"
+#: What a run record must hold, and the type of each value.
+RUN_KEYS = {"sequence": str, "type": str, "tracker": str, "frames": int, "start": int,
+            "tracked_frames": int, "judged_frames": int, "on_hand_fraction": float,
+            "precision_20px": float, "ms_per_frame": float}
+
+
+def identity(suite: str, trackers: Sequence[str], params: Mapping[str, dict],
+             sequences: Sequence[Mapping]) -> dict:
+    """What makes two bench runs the same run (their results may be merged or resumed)."""
+    return {"suite": suite, "trackers": list(trackers),
+            "params": {t: dict(params.get(t, {})) for t in trackers},
+            "sequences": [dict(s) for s in sequences], "criterion": CRITERION}
+
+
+def describe_difference(old: Mapping, new: Mapping) -> str:
+    for key in ("suite", "trackers", "criterion", "params"):
+        if old.get(key) != new.get(key):
+            return f"{key} {old.get(key)!r}, not {new.get(key)!r}"
+    return "other sequences or seeds"
+
+
+def _fail(path: Path, why: str) -> HandsimError:
+    return HandsimError(f"{path} is not a usable {RESULTS} ({why}); use --force to replace it, "
+                        "or another --out")
+
+
+def read(path: Path) -> dict:
+    """The saved results document, or a one-line error saying why it cannot be used."""
+    try:
+        data = json.loads(path.read_bytes().decode("utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError):
+        raise _fail(path, "not JSON") from None
+    if not isinstance(data, dict):
+        raise _fail(path, f"a JSON {type(data).__name__}, not an object")
+    if data.get("schema_version") != SCHEMA_VERSION:
+        raise _fail(path, f"schema_version {data.get('schema_version')!r}, this handtrack "
+                          f"writes {SCHEMA_VERSION}")
+    for key, kind in (("run", dict), ("runs", list)):
+        if not isinstance(data.get(key), kind):
+            raise _fail(path, f"'{key}' missing or not a {kind.__name__}")
+    return data
+
+
+def validate(path: Path, data: Mapping) -> list[dict]:
+    """The run records of ``data``, each checked against its run's sequences and trackers."""
+    run = data["run"]
+    frames = {s.get("name"): s.get("frames") for s in run.get("sequences", [])
+              if isinstance(s, Mapping)}
+    trackers = set(run.get("trackers", []))
+    seen = set()
+    out = []
+    for i, r in enumerate(data["runs"]):
+        where = f"runs[{i}]"
+        if not isinstance(r, Mapping):
+            raise _fail(path, f"{where} is not an object")
+        for key, kind in RUN_KEYS.items():
+            v = r.get(key)
+            ok = isinstance(v, kind) or (kind is float and isinstance(v, int))
+            if not ok or isinstance(v, bool) or (kind is float and not math.isfinite(v)):
+                raise _fail(path, f"{where}.{key} is {v!r}, not a {kind.__name__}")
+        name, n = r["sequence"], r["frames"]
+        if name not in frames or r["tracker"] not in trackers:
+            raise _fail(path, f"{where} is of {name!r} / {r['tracker']!r}, not in this run")
+        if (name, r["tracker"]) in seen:
+            raise _fail(path, f"{where} repeats {name} / {r['tracker']}")
+        seen.add((name, r["tracker"]))
+        start, tracked, judged = r["start"], r["tracked_frames"], r["judged_frames"]
+        plausible = (n == frames[name] and 0 <= start < n and 1 <= tracked <= judged <= n - start
+                     and 0 <= r["on_hand_fraction"] <= 1 and 0 <= r["precision_20px"] <= 1
+                     and r["ms_per_frame"] >= 0)
+        if not plausible:
+            raise _fail(path, f"{where} ({name} / {r['tracker']}) has impossible values: "
+                              f"frames {n}, start {start}, tracked {tracked}, judged {judged}")
+        out.append(dict(r))
+    return out
+
+
+def previous_runs(path: Path, run: Mapping, resume: bool, force: bool) -> list[dict]:
+    """The runs to keep from an earlier ``results.json`` at ``path`` (none unless resuming).
+
+    Refuses, in one line, a file of another run (unless ``force``) and, when resuming, one that
+    does not validate.
+    """
+    if force or not path.exists():
+        return []
+    data = read(path)
+    if data["run"] != run:
+        raise HandsimError(f"{path} holds another run ({describe_difference(data['run'], run)});"
+                           " use --force to replace it, or another --out")
+    return validate(path, data) if resume else []
