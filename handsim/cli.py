@@ -240,11 +240,18 @@ def _run_options(p: argparse.ArgumentParser) -> None:
                    help="replace the results of another run in --out")
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, with a usage mistake said in one line like every other user mistake."""
+
+    def error(self, message: str):
+        self.exit(EXIT_USER_ERROR, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     import tracker
 
     tracker_names = tracker.names()
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="handtrack", description="Score hand trackers on simulated webcam clips (bench, "
         "sweep), track a camera or a video (track, score), render scenarios (render, list).")
     sub = parser.add_subparsers(dest="command", required=True)

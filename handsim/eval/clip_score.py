@@ -31,6 +31,7 @@ def score_clip(video: str, truth_path: Path, tracker_name: str = "htfoa",
     :class:`HandsimError` naming the file.
     """
     import tracker
+    from tracker.api import MIN_FRAME_PX
     from tracker.live.sources import SourceError, open_source
 
     truth = read_truth(truth_path)
@@ -42,6 +43,9 @@ def score_clip(video: str, truth_path: Path, tracker_name: str = "htfoa",
         raise HandsimError(str(exc)) from None
     try:
         w, h = src.size
+        if min(w, h) < MIN_FRAME_PX:
+            raise HandsimError(f"{video} is {w}x{h}: trackers need frames of at least "
+                               f"{MIN_FRAME_PX}x{MIN_FRAME_PX} px")
         if masks is not None and masks.shape[1:] != (h, w):
             raise HandsimError(f"{masks_path} holds {masks.shape[2]}x{masks.shape[1]} masks, "
                                f"the frames of {video} are {w}x{h}")

@@ -93,7 +93,9 @@ def test_names_and_unknown_names():
 
 @pytest.mark.parametrize("name, params, message", [
     ("htfoa", {"n_nby": 0}, r"HTFOAParams.n_nby must be in \[1, 1000\], got 0"),
-    ("htfoa", {"xi_t": 1.5}, r"HTFOAParams.xi_t must be in"),
+    ("htfoa", {"xi_t": 1.5}, r"HTFOAParams.xi_t must be a whole number in \[2, 1000\]"),
+    ("htfoa", {"n_nby": 5.5}, r"HTFOAParams.n_nby must be a whole number"),
+    ("fof", {"n_features": 10.5}, r"FoFParams.n_features must be a whole number"),
     ("fof", {"n_features": 10, "min_features": 20}, r"min_features must be <= n_features"),
     ("msepf", {"n_particles": -3}, r"MSEPFParams.n_particles must be in \[1, 100000\], got -3"),
     ("htfoa", {"split_test": "maybe"}, r"split_test must be one of neighbourhood, literal"),
