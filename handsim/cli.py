@@ -51,9 +51,9 @@ def _render(args: argparse.Namespace) -> int:
     with _progress(env.scenario.frames, env.scenario.name) as bar:
         summary = render_clip(env, seed, outs["--out"], outs["--truth"], outs["--preview"],
                               bar.update, outs["--frames"], outs["--masks"])
+    wrote = ", ".join(str(p) for p in outs.values() if p is not None)
     print(f"{env.scenario.name} (type {env.scenario.type}, seed {seed}): {summary['frames']} "
-          f"frames, hand over the face in {summary['over_face_frames']}; wrote {args.out}, "
-          f"{args.truth}" + (f", {args.preview}" if args.preview else ""))
+          f"frames, hand over the face in {summary['over_face_frames']}; wrote {wrote}")
     return 0
 
 

@@ -7,6 +7,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -112,19 +113,66 @@ def test_bad_suite_tracker_or_parameter_is_a_one_line_error(tmp_path, args, mess
     assert len(lines) == 1 and message in lines[0] and "Traceback" not in p.stderr
 
 
-def test_ctrl_c_stops_a_parallel_bench_at_once_and_keeps_what_finished(suite, tmp_path,
-                                                                     interruptible):
+def _long_suite(suite):
     for name in ("long1", "long2", "long3"):  # the work still running when the signal lands
         (suite / f"{name}.toml").write_text('frames = 600\nseed = 9\nperson = "jun"\n')
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["ctrl-c", "sigterm"])
+def test_ctrl_c_stops_a_parallel_bench_at_once_and_keeps_what_finished(suite, tmp_path,
+                                                                     interruptible, sig):
+    _long_suite(suite)
     out = tmp_path / "interrupted"
     proc = interruptible([sys.executable, "-m", "handsim.cli", "bench", "--suite", str(suite),
                           "--jobs", "2", "--out", str(out)], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)
     _wait_for_runs(out)
     sent = time.monotonic()
-    proc.send_signal(signal.SIGINT)
+    proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130 and time.monotonic() - sent < 10
     assert "interrupted" in err and "Traceback" not in err
     saved = json.loads((out / "results.json").read_text())["runs"]
     assert saved and len(saved) % len(TRACKERS) == 0  # whole sequences only
+
+
+def _children(pid: int) -> list[int]:
+    out = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            out.append(int(stat.parent.name))
+    return out
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
+def test_workers_exit_when_the_bench_is_killed(suite, tmp_path):
+    for name in ("long1", "long2"):  # each would take half a minute to finish
+        (suite / f"{name}.toml").write_text('frames = 3000\nseed = 9\nperson = "jun"\n')
+    out = tmp_path / "killed"
+    proc = subprocess.Popen([sys.executable, "-m", "handsim.cli", "bench", "--suite", str(suite),
+                             "--jobs", "2", "--out", str(out)], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and len(_children(proc.pid)) < 3:
+        time.sleep(0.1)
+    time.sleep(3)  # the workers are busy with the long sequences now
+    workers = [c for c in _children(proc.pid) if _alive(c)]
+    assert len(workers) >= 2  # the pool's workers (and the spawn resource tracker)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    deadline = time.monotonic() + 3
+    while time.monotonic() < deadline and any(_alive(w) for w in workers):
+        time.sleep(0.1)
+    assert not [w for w in workers if _alive(w)]
