@@ -1,8 +1,12 @@
 """The one tracker API: ``init(frame, box)`` then ``update(frame) -> TrackResult``.
 
-Frames are RGB uint8 arrays (H, W, 3) of any size (fixed after ``init``); boxes are (x, y, w, h)
-in pixels. Bad arguments raise ``ValueError`` naming the argument, the allowed range and the
-value given.
+Frames are RGB uint8 arrays (H, W, 3) of any size (fixed after ``init``; 640x480 in the
+simulator); boxes are (x, y, w, h) in pixels. Bad arguments raise ``ValueError`` naming the
+argument, the allowed range and the value given.
+
+Any object with these two methods is a tracker (:class:`TrackerProtocol`); ``update`` (and
+``init``) may return a :class:`TrackResult`, a plain ``(x, y)`` centre or ``(x, y, w, h)`` box,
+or ``None`` for "lost". :class:`Wrapped` turns such an object into a :class:`Tracker`.
 """
 
 from __future__ import annotations
@@ -10,6 +14,7 @@ from __future__ import annotations
 import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -111,3 +116,75 @@ class Tracker(ABC):
 
 def box_around(centre: np.ndarray, w: float, h: float) -> tuple[float, float, float, float]:
     return float(centre[0] - w / 2), float(centre[1] - h / 2), float(w), float(h)
+
+
+@runtime_checkable
+class TrackerProtocol(Protocol):
+    """What the bench needs of a tracker: start on a box, then follow frame by frame."""
+
+    def init(self, frame: np.ndarray, box: tuple[float, float, float, float]) -> Any:
+        """Start on ``box`` (x, y, w, h) [px] of ``frame`` (H, W, 3) uint8 RGB."""
+
+    def update(self, frame: np.ndarray) -> Any:
+        """The estimate in the next frame: TrackResult, (x, y), (x, y, w, h) or None (lost)."""
+
+
+class ProtocolError(ValueError):
+    """A user's tracker that does not follow :class:`TrackerProtocol` (or returned nonsense)."""
+
+
+def as_result(value: Any, name: str, size: tuple[float, float] = (0.0, 0.0)) -> TrackResult:
+    """A user tracker's return value as a :class:`TrackResult`.
+
+    ``(x, y)`` is a centre (its box is ``size`` around it); ``(x, y, w, h)`` a box whose centre
+    is the estimate; ``None`` or a non-finite estimate means the target is lost.
+    """
+    if isinstance(value, TrackResult):
+        return value
+    empty = (np.zeros((0, 2), np.float32), np.zeros(0, np.int8))
+    if value is None:
+        return TrackResult((math.nan, math.nan), (math.nan,) * 4, *empty, True)
+    try:
+        v = [float(x) for x in np.asarray(value, dtype=np.float64).reshape(-1)]
+    except (TypeError, ValueError):
+        v = []
+    if len(v) == 2:
+        centre, box = (v[0], v[1]), (v[0] - size[0] / 2, v[1] - size[1] / 2, *size)
+    elif len(v) == 4:
+        centre, box = (v[0] + v[2] / 2, v[1] + v[3] / 2), tuple(v)
+    else:
+        raise ProtocolError(f"tracker {name}: update() must return a TrackResult, (x, y), "
+                            f"(x, y, w, h) or None, got {value!r}")
+    lost = not all(math.isfinite(c) for c in centre)
+    return TrackResult(centre, box, *empty, lost)
+
+
+class Wrapped(Tracker):
+    """A :class:`TrackerProtocol` object behind the :class:`Tracker` checks and results."""
+
+    def __init__(self, inner: Any, name: str) -> None:
+        super().__init__()
+        for method in ("init", "update"):
+            if not callable(getattr(inner, method, None)):
+                raise ProtocolError(f"tracker {name}: {type(inner).__name__} has no {method}() "
+                                    "method; a tracker needs init(frame, box) and update(frame)")
+        self.inner, self.name = inner, name
+        self._size = (0.0, 0.0)
+
+    def _init(self, frame: np.ndarray, box: tuple[float, float, float, float]) -> TrackResult:
+        self._size = (box[2], box[3])
+        got = self.inner.init(_read_only(frame), box)
+        if got is None or isinstance(got, bool):  # many trackers return nothing, or success
+            x, y, w, h = box
+            return as_result((x, y, w, h), self.name)
+        return as_result(got, self.name, self._size)
+
+    def _update(self, frame: np.ndarray) -> TrackResult:
+        return as_result(self.inner.update(_read_only(frame)), self.name, self._size)
+
+
+def _read_only(frame: np.ndarray) -> np.ndarray:
+    """A view a user's tracker cannot write through (the bench shows one frame to all)."""
+    view = frame.view()
+    view.flags.writeable = False
+    return view

@@ -18,12 +18,11 @@ from collections.abc import Callable, Mapping, Sequence
 from multiprocessing import get_context
 from pathlib import Path
 
-import numpy as np
-
 from handsim.errors import HandsimError
-from handsim.eval import paper, results, score
+from handsim.eval import paper, results
 from handsim.eval.outputs import atomic
 from handsim.eval.results import RESULTS
+from handsim.eval.sequence import check_trackers, run_sequence
 from handsim.world.scenario import SUITES, load_scenario, scenario_names
 
 POLL_S = 0.2  # [s] how often the main process looks up from waiting for workers
@@ -44,76 +43,6 @@ def suite_scenarios(suite: str) -> list[str]:
         return [str(path)]
     raise HandsimError(f"unknown suite {suite!r}: use quick, table1, extra, or a folder of "
                        ".toml scenario files")
-
-
-def check_trackers(names: Sequence[str], params: Mapping[str, dict] | None = None) -> None:
-    """One-line errors for an empty or repeated tracker list, unknown names, bad parameters."""
-    import tracker
-
-    if not names:
-        raise HandsimError(f"no tracker given; name one or more of {', '.join(tracker.names())}")
-    repeated = sorted({n for n in names if list(names).count(n) > 1})
-    if repeated:
-        raise HandsimError(f"tracker {repeated[0]!r} is named twice; name each tracker once")
-    for n in names:
-        if n not in tracker.names():
-            raise HandsimError(f"unknown tracker {n!r}; choose from {', '.join(tracker.names())}")
-        try:
-            tracker.make(n, **(params or {}).get(n, {}))
-        except ValueError as exc:
-            raise HandsimError(str(exc)) from None
-
-
-def run_sequence(scenario: str, trackers: Sequence[str],
-                 params: Mapping[str, dict] | None = None) -> list[dict]:
-    """Render one sequence and score each tracker on it; one run dict per tracker."""
-    import tracker
-    from handsim.env import HandTrackingEnv
-
-    env = HandTrackingEnv(scenario)
-    sc = env.scenario
-    n = sc.frames
-    made = {name: tracker.make(name, **(params or {}).get(name, {})) for name in trackers}
-    truth = np.full((n, 2), np.nan)
-    visible, over_face, speed, light = (np.zeros(n) for _ in range(4))
-    posture: list[str] = []
-    out = {name: {"c": np.full((n, 2), np.nan), "on": np.zeros(n, bool),
-                  "lost": np.zeros(n, bool), "s": 0.0} for name in trackers}
-    start = None
-    action = np.zeros(2, np.float32)
-    obs, info = env.reset(seed=sc.seed)
-    for k in range(n):
-        if k:
-            obs, _, _, _, info = env.step(action)
-        truth[k] = info["hand_centroid"]
-        visible[k], over_face[k] = info["hand_visible_fraction"], info["over_face"]
-        speed[k], light[k] = float(np.hypot(*info["hand_velocity"])), info["light_gain"]
-        posture.append(info["posture"])
-        if start is None:
-            if visible[k] >= 1.0:
-                start = k
-                for name, t in made.items():
-                    t.init(obs, tuple(int(v) for v in info["hand_bbox"]))
-                    out[name]["c"][k], out[name]["on"][k] = truth[k], True
-            continue
-        for name, t in made.items():
-            t0 = time.perf_counter()
-            r = t.update(obs)
-            out[name]["s"] += time.perf_counter() - t0
-            out[name]["c"][k], out[name]["lost"][k] = r.centroid, r.lost
-        hits = env.hand_contains(np.array([out[name]["c"][k] for name in trackers]))
-        for name, hit in zip(trackers, hits, strict=True):
-            out[name]["on"][k] = hit
-    if start is None:
-        raise HandsimError(f"{sc.name}: the hand is never fully visible, nothing to track")
-    runs = []
-    for name in trackers:
-        o = out[name]
-        run = score.score_run(start=start, centroids=o["c"], on_hand=o["on"], lost=o["lost"],
-                              truth_centroids=truth, visible=visible, over_face=over_face,
-                              speed=speed, posture=posture, light=light, seconds=o["s"])
-        runs.append({"sequence": sc.name, "type": sc.type, "tracker": name, **run})
-    return runs
 
 
 def _worker_init(parent: int) -> None:

@@ -16,6 +16,7 @@ import numpy as np
 from handsim.errors import HandsimError
 from handsim.eval import score
 from handsim.eval.masks import load_masks
+from handsim.eval.sequence import failure, is_user
 from handsim.eval.truthfile import read_truth
 
 #: Smallest start box [px] a tracker is given (tracker.api refuses smaller ones).
@@ -59,6 +60,10 @@ def score_clip(video: str, truth_path: Path, tracker_name: str = "htfoa",
         raise
     except ValueError as exc:  # a tracker refusing the clip's frames (too small, not RGB)
         raise HandsimError(f"{video}: {exc}") from None
+    except Exception as exc:
+        if not is_user(tracker_name):
+            raise
+        raise HandsimError(failure(tracker_name, exc)) from None
     finally:
         src.close()
     if n != len(truth):

@@ -50,6 +50,9 @@ def _fail(path: Path, why: str) -> HandsimError:
 
 def read(path: Path) -> dict:
     """The saved results document, or a one-line error saying why it cannot be used."""
+    if not path.is_file():
+        raise HandsimError(f"{path} does not exist (or is not a file); give a results.json "
+                           "that handtrack bench wrote")
     try:
         data = json.loads(path.read_bytes().decode("utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError):
@@ -89,7 +92,12 @@ def validate(path: Path, data: Mapping) -> list[dict]:
             raise _fail(path, f"{where} repeats {name} / {r['tracker']}")
         seen.add((name, r["tracker"]))
         start, tracked, judged = r["start"], r["tracked_frames"], r["judged_frames"]
-        plausible = (n == frames[name] and 0 <= start < n and 1 <= tracked <= judged <= n - start
+        failed = r.get("failed")
+        if failed is not None and not isinstance(failed, str):
+            raise _fail(path, f"{where}.failed is {failed!r}, not a string")
+        least = 0 if failed else 1  # a failed run counts as zero
+        plausible = (n == frames[name] and 0 <= start < n
+                     and least <= tracked <= judged <= n - start
                      and 0 <= r["on_hand_fraction"] <= 1 and 0 <= r["precision_20px"] <= 1
                      and r["ms_per_frame"] >= 0)
         if not plausible:

@@ -178,7 +178,11 @@ CASES = [  # id, argv (D: the case's folder), exit code, stderr pattern
     ("same_name", "bench --suite D/suite --out D/res", 2, r"both named 'twin'"),
     ("masks_txt", "render D/s.toml --out D/o.mp4 --truth D/o.csv --masks D/out.txt", 2,
      r"must end in .npz"),
-    ("bad_tracker", "score --video D/c.mp4 --truth D/c.csv --tracker nope", 2, r"invalid choice"),
+    ("bad_tracker", "score --video D/c.mp4 --truth D/c.csv --tracker nope", 2, r"unknown tracker"),
+    ("bad_params", "score --video D/c.mp4 --truth D/c.csv --params {nope", 2, r"not JSON"),
+    ("baseline_missing", "bench --out D/res --baseline D/nope.json", 2, r"nope.json"),
+    ("baseline_is_out", "bench --out D/res --baseline D/res/results.json", 2,
+     r"would overwrite the input --baseline"),
 ]
 
 

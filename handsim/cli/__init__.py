@@ -1,0 +1,56 @@
+"""``handtrack``: the project's one command.
+
+Subcommands: ``bench`` (every tracker on a suite, scored as the paper's Table 2, optionally gated
+against a baseline), ``sweep`` (one parameter over values, the paper's Figure 3), ``track`` (a
+camera, video or folder, live), ``score`` (a tracker on an annotated clip), ``render`` (a
+scenario to video, truth CSV and contact sheet) and ``list`` (the shipped scenarios). User
+mistakes print one line and exit with status 2, without a traceback.
+
+One module per family: :mod:`~.runs` (bench, sweep), :mod:`~.clips` (render, list),
+:mod:`~.live` (track, score); :mod:`~.args` holds the shared argument types.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import sys
+
+from handsim.cli import args, clips, live, runs
+from handsim.cli.args import EXIT_BROKEN_PIPE, EXIT_INTERRUPTED, EXIT_USER_ERROR
+from handsim.errors import HandsimError
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = args.Parser(
+        prog="handtrack", description="Score hand trackers on simulated webcam clips (bench, "
+        "sweep), track a camera or a video (track, score), render scenarios (render, list).")
+    sub = parser.add_subparsers(dest="command", required=True)
+    runs.add_parsers(sub)
+    live.add_parsers(sub)
+    clips.add_parsers(sub)
+    return parser
+
+
+def _terminate(signum, frame) -> None:
+    raise KeyboardInterrupt  # SIGTERM stops a command as Ctrl-C does: what finished is saved
+
+
+def main(argv: list[str] | None = None) -> int:
+    parsed = build_parser().parse_args(argv)
+    previous = signal.signal(signal.SIGTERM, _terminate)
+    try:
+        return parsed.func(parsed)
+    except HandsimError as exc:
+        print(f"handtrack: error: {exc}", file=sys.stderr)
+        return EXIT_USER_ERROR
+    except KeyboardInterrupt:
+        print("handtrack: interrupted; what finished is saved (bench and sweep: rerun with "
+              "--resume)", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:  # the reader (``| head``) has gone: stop quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_BROKEN_PIPE
+    finally:
+        signal.signal(signal.SIGTERM, previous)

@@ -1,0 +1,105 @@
+"""Argument types and options the subcommands share; usage mistakes in one line."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from collections.abc import Sequence
+
+from handsim.errors import HandsimError
+
+EXIT_USER_ERROR = 2
+EXIT_REGRESSION = 1  # bench --baseline found a tracker worse than its baseline
+EXIT_INTERRUPTED = 130  # as a shell reports a command ended by Ctrl-C
+EXIT_BROKEN_PIPE = 141  # as a shell reports a command ended by SIGPIPE (``| head``)
+MAX_SEED = 2**31 - 1  # numpy's legacy seed range, which a scenario's seed also keeps to
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse, with a usage mistake said in one line like every other user mistake."""
+
+    def error(self, message: str):
+        self.exit(EXIT_USER_ERROR, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def progress(total: int, desc: str, unit: str = "frame"):
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit=unit, desc=desc, disable=None, smoothing=0.1)
+
+
+def _whole(text: str, lo: int, hi: int, what: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = lo - 1
+    if not lo <= value <= hi:
+        raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}")
+    return value
+
+
+def positive(text: str) -> int:
+    return _whole(text, 1, 2**62, "a whole number >= 1")
+
+
+def non_negative(text: str) -> int:
+    return _whole(text, 0, 2**62, "a whole number >= 0")
+
+
+def seed(text: str) -> int:
+    return _whole(text, 0, MAX_SEED, f"a whole number from 0 to {MAX_SEED}")
+
+
+def port(text: str) -> int:
+    return _whole(text, 1, 65535, "a port number from 1 to 65535")
+
+
+def value(text: str):
+    """A swept value as typed: an int, a float, or a string."""
+    for cast in (int, float):
+        try:
+            return cast(text)
+        except ValueError:
+            pass
+    return text
+
+
+def tracker_list(text: str) -> list[str]:
+    return [t.strip() for t in text.split(",") if t.strip()]
+
+
+def tracker_params(text: str | None, trackers: Sequence[str], single: bool = False
+                   ) -> dict[str, dict]:
+    """``--params`` JSON: ``{"tracker": {"name": value}}``; with ``single`` (one tracker) a
+    plain ``{"name": value}`` object is that tracker's parameters."""
+    if not text:
+        return {}
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise HandsimError(f"--params is not JSON ({exc.msg} at character {exc.pos}); give "
+                           'an object such as \'{"htfoa": {"n_nby": 15}}\'') from None
+    if not isinstance(data, dict):
+        raise HandsimError("--params must be a JSON object such as '{\"htfoa\": {\"n_nby\": 15}}'")
+    if single and not (set(data) <= set(trackers) and all(isinstance(v, dict)
+                                                         for v in data.values())):
+        data = {trackers[0]: data}
+    for name, params in data.items():
+        if name not in trackers:
+            raise HandsimError(f"--params names {name!r}, which is not among the trackers run "
+                               f"({', '.join(trackers)})")
+        if not isinstance(params, dict):
+            raise HandsimError(f"--params for {name!r} must be an object of parameter values")
+    return data
+
+
+def run_options(p: argparse.ArgumentParser) -> None:
+    """The options bench and sweep share."""
+    p.add_argument("--suite", default="quick", help="quick, table1, extra, or a folder of .toml")
+    p.add_argument("--jobs", type=positive, default=None, help="processes (default: all cores)")
+    p.add_argument("--out", default="results", help="output folder (default: ./results)")
+    p.add_argument("--resume", action="store_true", help="keep the runs already in --out")
+    p.add_argument("--force", action="store_true",
+                   help="replace the results of another run in --out")
+    p.add_argument("--params", default=None,
+                   help='tracker parameters as JSON: \'{"htfoa": {"n_nby": 15}}\'')

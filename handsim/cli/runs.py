@@ -1,0 +1,131 @@
+"""``handtrack bench`` and ``handtrack sweep``: trackers scored on a suite, gated in CI."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+from handsim.cli import args as a
+from handsim.errors import HandsimError
+from handsim.eval import outputs
+
+
+def _suite_frames(suite: str) -> int:
+    from handsim.eval.bench import load_suite
+
+    return sum(s.frames for s in load_suite(suite)[1])
+
+
+def _run_folder(ns: argparse.Namespace, extra_inputs: dict | None = None) -> Path:
+    """``--out`` of bench and sweep, checked: a writable folder, not inside the suite folder."""
+    if ns.resume and ns.force:
+        raise HandsimError("--resume keeps the saved runs and --force replaces them; give one")
+    out = outputs.output_folder("--out", ns.out)
+    suite = Path(ns.suite)
+    outputs.check_distinct({"--suite": suite if suite.exists() else None, **(extra_inputs or {})},
+                           {"--out": out})
+    return out
+
+
+def _say_failures(results: dict) -> None:
+    """One line per user's tracker whose runs failed (the rest of the bench went on)."""
+    failed: dict[str, list[str]] = {}
+    for r in results["runs"]:
+        if r.get("failed"):
+            failed.setdefault(r["tracker"], []).append(r["failed"])
+    for name, why in failed.items():
+        print(f"handtrack: {name} failed on {len(why)} of {len(results['sequences'])} sequences "
+              f"(counted as 0 frames): {why[0]}", file=sys.stderr)
+
+
+def bench(ns: argparse.Namespace) -> int:
+    from handsim.eval import gate, report, results
+    from handsim.eval.bench import bench
+
+    trackers = a.tracker_list(ns.trackers)
+    params = a.tracker_params(ns.params, trackers)
+    baseline_path = Path(ns.baseline) if ns.baseline else None
+    junit = ns.junit and outputs.output_file("--junit", ns.junit, (".xml",))
+    out = _run_folder(ns, {"--baseline": baseline_path})
+    outputs.check_distinct({"--baseline": baseline_path},
+                           {"--out results": out / results.RESULTS, "--junit": junit})
+    baseline = results.read(baseline_path) if baseline_path else None
+    start = time.perf_counter()
+    with a.progress(_suite_frames(ns.suite), f"bench {ns.suite}") as bar:
+        res = bench(ns.suite, trackers, ns.jobs, out, ns.resume, params, progress=bar.update,
+                    force=ns.force)
+    elapsed = time.perf_counter() - start
+    for name, plot in ((results.TABLE2_PNG, report.plot_table2),
+                       (results.PRECISION_PNG, report.plot_precision)):
+        with outputs.atomic(out / name) as tmp:
+            plot(res, tmp)
+    print(report.table2(res))
+    print(f"\n{len(res['runs'])} runs on {len(res['sequences'])} sequences in {elapsed:.1f} s; "
+          f"wrote {out / results.RESULTS}, {out / results.TABLE2_PNG}, "
+          f"{out / results.PRECISION_PNG}" + (f", {junit}" if junit else ""))
+    _say_failures(res)
+    comparison = gate.compare(res, baseline, ns.tolerance) if baseline else None
+    if junit:
+        with outputs.atomic(junit) as tmp:
+            gate.junit(res, comparison).write(tmp, encoding="utf-8", xml_declaration=True)
+    if comparison is None:
+        return 0
+    print("\n" + gate.report(comparison, baseline_path))
+    return a.EXIT_REGRESSION if comparison.regressions else 0
+
+
+def sweep(ns: argparse.Namespace) -> int:
+    from handsim.eval import report
+    from handsim.eval.bench import bench
+    from handsim.eval.sequence import check_trackers
+
+    values = [a.value(v.strip()) for v in ns.values.split(",") if v.strip()]
+    if not values:
+        raise HandsimError("VALUES must be a comma-separated list, such as 5,10,15,20,25")
+    if len(set(map(str, values))) != len(values):
+        raise HandsimError(f"VALUES {ns.values!r} repeats a value; give each value once")
+    base = a.tracker_params(ns.params, [ns.tracker], single=True).get(ns.tracker, {})
+    runs = [{ns.tracker: {**base, ns.param: v}} for v in values]
+    for p in runs:
+        check_trackers([ns.tracker], p)
+    out = _run_folder(ns)
+    by_value = []
+    with a.progress(_suite_frames(ns.suite) * len(values), f"sweep {ns.param}") as bar:
+        for v, p in zip(values, runs, strict=True):
+            sub = out / f"sweep_{ns.tracker.replace(':', '.')}_{ns.param}_{v}"
+            by_value.append(bench(ns.suite, [ns.tracker], ns.jobs, sub, ns.resume, p,
+                                  progress=bar.update, force=ns.force))
+    table, fig3 = report.figure3(ns.tracker, ns.param, values, by_value)
+    with outputs.atomic(out / "figure3.json") as tmp:
+        tmp.write_text(json.dumps({"tracker": ns.tracker, "param": ns.param,
+                                   "suite": ns.suite, **fig3}, indent=1))
+    with outputs.atomic(out / "figure3.png") as tmp:
+        report.plot_figure3(ns.param, fig3, tmp)
+    print(table)
+    print(f"\nwrote {out / 'figure3.png'}, {out / 'figure3.json'}")
+    return 0
+
+
+def add_parsers(sub) -> None:
+    import tracker
+
+    b = sub.add_parser("bench", help="score trackers on a suite (the paper's Table 2)")
+    b.add_argument("--trackers", default=",".join(tracker.PUBLISHED),
+                   help="comma-separated tracker names or import paths (mypkg.mymod:MyTracker);"
+                   f" default: {','.join(tracker.PUBLISHED)}")
+    a.run_options(b)
+    b.add_argument("--baseline", default=None,
+                   help="a saved results.json to compare with; exit 1 on a regression")
+    b.add_argument("--tolerance", type=a.non_negative, default=0,
+                   help="tracked frames a total or a type may drop without failing (default 0)")
+    b.add_argument("--junit", default=None, help="also write a JUnit XML report (.xml)")
+    b.set_defaults(func=bench)
+    w = sub.add_parser("sweep", help="one tracker parameter over values (the paper's Figure 3)")
+    w.add_argument("tracker", help="a tracker name or import path, such as htfoa")
+    w.add_argument("param", help="a parameter of that tracker, such as n_nby")
+    w.add_argument("values", help="comma-separated values, such as 5,10,15,20,25")
+    a.run_options(w)
+    w.set_defaults(func=sweep)
