@@ -107,3 +107,12 @@ def test_the_gate_passes_on_identical_results_and_fails_on_a_regression(suite, t
     assert {c.get("classname") for c in failed} == {"handtrack.fof"}
     assert suite_xml.get("failures") == str(len(failed))
     assert all(c.get("name").endswith(("seed 3", "seed 4")) for c in cases)
+
+
+def test_opencv_mil_scores_the_same_whatever_the_jobs(suite, tmp_path):
+    for jobs in ("1", "2"):
+        assert _bench(suite, tmp_path / jobs, "opencv-mil,camshift", "--jobs", jobs) == 0
+    one, two = (json.loads((tmp_path / j / "results.json").read_text()) for j in ("1", "2"))
+    assert one["by_type"] == two["by_type"]
+    assert [r["precision_curve"] for r in one["runs"]] == [r["precision_curve"]
+                                                           for r in two["runs"]]
