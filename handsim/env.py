@@ -15,10 +15,13 @@ from handsim.errors import HandsimError
 from handsim.render import truth as gt
 from handsim.render.renderer import Renderer
 from handsim.world.camera import FRAME_H, FRAME_W
-from handsim.world.scenario import Scenario, load_scenario
+from handsim.world.sampling import sample_scenario
+from handsim.world.scenario import Scenario, load_scenario, scenario_to_dict
 from handsim.world.scene import Scene
 
 DEFAULT_SCENARIO = "quick/001"
+RANDOM = "random"  # the scenario argument that draws a fresh scenario at each reset
+CRITERIA = ("mask", "hull")
 
 
 class HandTrackingEnv(gym.Env):
@@ -40,7 +43,9 @@ class HandTrackingEnv(gym.Env):
 
     ## Rewards
     1.0 if the action lies on a hand pixel of that observation (wrist and arm are not hand),
-    else 0.0: the paper's criterion of a tracker being on target.
+    else 0.0: the strict ``mask`` criterion. With ``reward="hull"`` the action only has to lie
+    inside the convex hull of the visible hand (between two fingers counts), the criterion
+    ``handtrack bench`` scores by default, as the paper's authors judged by eye.
 
     ## Starting State
     The first frame of the scenario: the hand held still beside the face, fully visible.
@@ -62,6 +67,9 @@ class HandTrackingEnv(gym.Env):
     - `on_hand` (bool): whether the action just scored was on the hand (False at reset).
     - `light_gain` (float): the exposure gain of the light in this frame (1 = nominal).
     - `scenario` (str) and `type` (str): the scenario's name and its Table 1 type id.
+    - `scenario_params` (dict, at `reset` only): the episode's scenario as a plain mapping that
+      loads back as a scenario file (`handsim.world.scenario.parse_scenario`, or written as
+      TOML); for `scenario="random"` the scenario drawn for this episode.
     `env.unwrapped.ground_truth()` returns the current frame's hand mask ((480, 640) bool) and
     label image ((480, 640) uint8: 0 background, 1 hand, 2 arm skin, 3 face and neck skin,
     4 other skin, 5 clothing, hair and objects). All arrays are fresh copies.
@@ -73,16 +81,21 @@ class HandTrackingEnv(gym.Env):
       action drawn over it).
 
     ## Version History
-    - v0: initial version.
+    - v0: initial version. `handsim/HandTrackingRandom-v0` is v0 with `scenario="random"`.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
 
     def __init__(self, scenario: str | Scenario = DEFAULT_SCENARIO,
-                 render_mode: str | None = None) -> None:
+                 render_mode: str | None = None, reward: str = "mask") -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise HandsimError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
-        self.scenario = load_scenario(scenario)
+        if reward not in CRITERIA:
+            raise HandsimError(f"reward must be one of {', '.join(CRITERIA)}, got {reward!r}")
+        self.reward = reward
+        self.random = isinstance(scenario, str) and scenario == RANDOM
+        self.scenario = sample_scenario(np.random.default_rng(0)) if self.random \
+            else load_scenario(scenario)
         self.render_mode = render_mode
         self.metadata = {**self.metadata, "render_fps": self.scenario.camera.fps}
         self.observation_space = spaces.Box(0, 255, (FRAME_H, FRAME_W, 3), np.uint8)
@@ -93,15 +106,26 @@ class HandTrackingEnv(gym.Env):
 
     # -- Gymnasium API --------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
-        if options:  # none are defined yet: an ignored option would be a silent mistake
-            raise HandsimError(f"reset() takes no options on this env, got {sorted(options)}")
+        options = dict(options or {})
+        fixed = options.pop("factors", None)
+        if options:  # an ignored option would be a silent mistake
+            raise HandsimError(f"reset() takes only the option 'factors', got {sorted(options)}")
+        if fixed is not None and not self.random:
+            raise HandsimError("options={'factors': ...} needs scenario='random'; this env plays "
+                               f"the fixed scenario {self.scenario.name!r}")
+        if fixed is not None and not isinstance(fixed, dict):
+            raise HandsimError("options['factors'] must be a dict such as {'speed_mps': 1.5}")
         super().reset(seed=seed)
+        if self.random:
+            self.scenario = sample_scenario(self.np_random, **(fixed or {}))
         self._scene = Scene(self.scenario, self.np_random)
         self._renderer = Renderer(self._scene, self.np_random)
         self._truth = None
         self._last_action: np.ndarray | None = None
         obs = self._observe()
-        return obs, self._info(on_hand=False, velocity=np.zeros(2))
+        info = self._info(on_hand=False, velocity=np.zeros(2))
+        info["scenario_params"] = scenario_to_dict(self.scenario)
+        return obs, info
 
     def step(self, action):
         if self._scene is None:
@@ -110,7 +134,7 @@ class HandTrackingEnv(gym.Env):
             raise HandsimError(f"the episode ended at frame {self._scene.last_frame}; "
                                "call reset() to start again")
         point = self._check_action(action)
-        hit = gt.on_hand(self._truth, point)
+        hit = self._contains(point, self.reward)
         self._last_action = point
         before = np.array(self._truth.centroid)
         self._scene.advance()
@@ -148,19 +172,30 @@ class HandTrackingEnv(gym.Env):
         return (gt.full_mask(self._truth, self._frame.shape[:2]),
                 self._renderer.label_image(self._layer))
 
-    def hand_contains(self, points: np.ndarray) -> np.ndarray:
-        """(N,) bool: which (N, 2) points [px] fall on a hand pixel of the current frame.
+    def hand_contains(self, points: np.ndarray, criterion: str = "mask") -> np.ndarray:
+        """(N,) bool: which (N, 2) points [px] are on the hand of the current frame.
 
-        A point with a NaN or infinite coordinate is on no pixel (False).
+        ``criterion`` ``"mask"``: on a hand pixel; ``"hull"``: inside the convex hull of the
+        visible hand. A point with a NaN or infinite coordinate is on neither (False).
         """
         if self._scene is None:
             raise HandsimError("call reset() before hand_contains()")
+        if criterion not in CRITERIA:
+            raise HandsimError(f"criterion must be one of {', '.join(CRITERIA)}, got "
+                               f"{criterion!r}")
         pts = _real_array(points, "points")
         if pts.ndim != 2 or pts.shape[1] != 2:
             raise HandsimError(f"points must be an (N, 2) array of (x, y) pixels, got shape "
                                f"{pts.shape}")
-        return np.array([bool(np.all(np.isfinite(p))) and gt.on_hand(self._truth, p)
+        return np.array([bool(np.all(np.isfinite(p))) and self._contains(p, criterion)
                          for p in pts], bool)
+
+    def _contains(self, point: np.ndarray, criterion: str) -> bool:
+        if criterion == "mask":
+            return gt.on_hand(self._truth, point)
+        if self._hull is None:
+            self._hull = (gt.hand_hull(self._truth),)  # once per frame, when first asked
+        return gt.in_hull(self._hull[0], point)
 
     # -- internals ------------------------------------------------------------------------------
     def _observe(self) -> np.ndarray:
@@ -170,6 +205,7 @@ class HandTrackingEnv(gym.Env):
         self._frame, self._layer = frame, layer
         behind = functools.partial(self._renderer.background_crop, layer.head_offset)
         self._truth = gt.hand_truth(layer, behind, frame.shape[:2])
+        self._hull = None
         return frame.copy()
 
     def _wrist_velocity_px(self) -> np.ndarray:

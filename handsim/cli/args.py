@@ -103,3 +103,12 @@ def run_options(p: argparse.ArgumentParser) -> None:
                    help="replace the results of another run in --out")
     p.add_argument("--params", default=None,
                    help='tracker parameters as JSON: \'{"htfoa": {"n_nby": 15}}\'')
+    p.add_argument("--seeds", type=positive, default=1,
+                   help="episodes per scenario: its seed, seed + 1, ... (default 1)")
+    p.add_argument("--criterion", choices=("hull", "mask"), default="hull",
+                   help="on the hand: inside the hand's convex hull (default, as judged by eye)"
+                   " or on a hand pixel")
+    p.add_argument("--executor", choices=("local", "ray"), default="local",
+                   help="local processes (default) or a Ray cluster (pip install '.[ray]')")
+    p.add_argument("--address", default=None,
+                   help="with --executor ray: the cluster's HOST:PORT (default: a local Ray)")

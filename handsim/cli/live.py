@@ -10,7 +10,7 @@ from handsim.cli import args as a
 from handsim.errors import HandsimError
 from handsim.eval import outputs
 
-SCORE_KEYS = ("sequence", "tracker", "frames", "start", "tracked_frames", "judged_frames",
+SCORE_KEYS = ("sequence", "tracker", "criterion", "frames", "start", "tracked_frames", "judged_frames",
               "on_hand_fraction", "precision_20px", "mean_center_error_px", "ms_per_frame",
               "lost_at", "lost_cause")
 
@@ -53,7 +53,7 @@ def score(ns: argparse.Namespace) -> int:
 
     params = a.tracker_params(ns.params, [ns.tracker], single=True).get(ns.tracker, {})
     run = score_clip(ns.video, Path(ns.truth), ns.tracker,
-                     Path(ns.masks) if ns.masks else None, params)
+                     Path(ns.masks) if ns.masks else None, params, ns.criterion)
     if ns.json:
         print(json.dumps(run))
     else:
@@ -82,5 +82,8 @@ def add_parsers(sub) -> None:
     s.add_argument("--tracker", default="htfoa",
                    help="a tracker name or import path (default: htfoa)")
     s.add_argument("--params", default=None, help='its parameters as JSON: \'{"n_nby": 15}\'')
+    s.add_argument("--criterion", choices=("hull", "mask"), default="hull",
+                   help="with --masks: inside the hand's convex hull (default) or on a hand "
+                   "pixel; without masks, inside the true box")
     s.add_argument("--json", action="store_true", help="print the metrics as one JSON line")
     s.set_defaults(func=score)

@@ -30,6 +30,13 @@ def _run_folder(ns: argparse.Namespace, extra_inputs: dict | None = None) -> Pat
     return out
 
 
+def _run_kwargs(ns: argparse.Namespace) -> dict:
+    if ns.address and ns.executor != "ray":
+        raise HandsimError("--address is for --executor ray")
+    return {"seeds": ns.seeds, "criterion": ns.criterion, "executor": ns.executor,
+            "address": ns.address}
+
+
 def _say_failures(results: dict) -> None:
     """One line per user's tracker whose runs failed (the rest of the bench went on)."""
     failed: dict[str, list[str]] = {}
@@ -54,9 +61,9 @@ def bench(ns: argparse.Namespace) -> int:
                            {"--out results": out / results.RESULTS, "--junit": junit})
     baseline = results.read(baseline_path) if baseline_path else None
     start = time.perf_counter()
-    with a.progress(_suite_frames(ns.suite), f"bench {ns.suite}") as bar:
+    with a.progress(_suite_frames(ns.suite) * ns.seeds, f"bench {ns.suite}") as bar:
         res = bench(ns.suite, trackers, ns.jobs, out, ns.resume, params, progress=bar.update,
-                    force=ns.force)
+                    force=ns.force, **_run_kwargs(ns))
     elapsed = time.perf_counter() - start
     for name, plot in ((results.TABLE2_PNG, report.plot_table2),
                        (results.PRECISION_PNG, report.plot_precision)):
@@ -93,11 +100,12 @@ def sweep(ns: argparse.Namespace) -> int:
         check_trackers([ns.tracker], p)
     out = _run_folder(ns)
     by_value = []
-    with a.progress(_suite_frames(ns.suite) * len(values), f"sweep {ns.param}") as bar:
+    with a.progress(_suite_frames(ns.suite) * len(values) * ns.seeds,
+                    f"sweep {ns.param}") as bar:
         for v, p in zip(values, runs, strict=True):
             sub = out / f"sweep_{ns.tracker.replace(':', '.')}_{ns.param}_{v}"
             by_value.append(bench(ns.suite, [ns.tracker], ns.jobs, sub, ns.resume, p,
-                                  progress=bar.update, force=ns.force))
+                                  progress=bar.update, force=ns.force, **_run_kwargs(ns)))
     table, fig3 = report.figure3(ns.tracker, ns.param, values, by_value)
     with outputs.atomic(out / "figure3.json") as tmp:
         tmp.write_text(json.dumps({"tracker": ns.tracker, "param": ns.param,

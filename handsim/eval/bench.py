@@ -1,32 +1,27 @@
-"""The bench: every tracker on every sequence of a suite, scored, in parallel, resumable.
+"""The bench: every tracker on every sequence x seed of a suite, scored, in parallel, resumable.
 
-A sequence is rendered once and all requested trackers run on its frames in lockstep (the
-simulator costs more than a tracker), so the unit of work is a sequence; its (sequence,
-tracker) runs are written to ``results.json`` as soon as it finishes, atomically, and
-``resume`` skips the pairs already there. Scores depend only on the scenario files, their
-seeds and the trackers' parameters, never on the number of processes; ``ms_per_frame`` is a
-measurement and varies.
+A sequence is rendered once per seed and all requested trackers run on its frames in lockstep
+(the simulator costs more than a tracker), so the unit of work is a sequence x seed; its runs
+are written to ``results.json`` as soon as it finishes, atomically, and ``resume`` skips the
+runs already there. Scores depend only on the scenario files, the seeds and the trackers'
+parameters, never on the number of processes or the executor (:mod:`~.executors`);
+``ms_per_frame`` is a measurement and varies.
 """
 
 from __future__ import annotations
 
 import json
-import multiprocessing
-import os
-import time
 from collections.abc import Callable, Mapping, Sequence
-from multiprocessing import get_context
 from pathlib import Path
 
 from handsim.errors import HandsimError
-from handsim.eval import paper, results
+from handsim.eval import executors, paper, results, stats
 from handsim.eval.outputs import atomic
 from handsim.eval.results import RESULTS
-from handsim.eval.sequence import check_trackers, run_sequence
-from handsim.world.scenario import SUITES, load_scenario, scenario_names
+from handsim.eval.sequence import CRITERIA, DEFAULT_CRITERION, check_trackers, run_sequence
+from handsim.world.scenario import SUITES, Scenario, load_scenario, scenario_names
 
-POLL_S = 0.2  # [s] how often the main process looks up from waiting for workers
-ORPHAN_POLL_S = 0.5  # [s] how often a worker checks that its parent is alive
+MAX_SEED = 2**31 - 1
 
 
 def suite_scenarios(suite: str) -> list[str]:
@@ -45,54 +40,76 @@ def suite_scenarios(suite: str) -> list[str]:
                        ".toml scenario files")
 
 
-def _worker_init(parent: int) -> None:
-    import signal
-    import threading
-
-    import cv2
-
-    cv2.setNumThreads(1)  # one process per core: OpenCV's own threads would only contend
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the main process's to handle
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    threading.Thread(target=_exit_with_parent, args=(parent,), daemon=True).start()
-
-
-def _exit_with_parent(parent: int) -> None:
-    """End this worker once its parent is gone (killed with SIGKILL, it cannot stop us)."""
-    while os.getppid() == parent:
-        time.sleep(ORPHAN_POLL_S)
-    os._exit(1)
+def load_suite(suite: str | Sequence[Scenario]) -> tuple[list, list[Scenario]]:
+    """The suite's scenario specs and scenarios (a name, folder or file, or the scenarios
+    themselves); two with one name would collide in results."""
+    if isinstance(suite, str):
+        names = suite_scenarios(suite)
+        scenarios = [load_scenario(n) for n in names]
+    else:
+        names = scenarios = list(suite)
+    first: dict[str, str] = {}
+    for spec, s in zip(names, scenarios, strict=True):
+        if s.name in first:
+            raise HandsimError(f"{first[s.name]} and {spec} are both named {s.name!r}; give each "
+                               "scenario its own name (the name key, or the file name)")
+        first[s.name] = str(spec) if isinstance(spec, str) else s.name
+    return names, scenarios
 
 
-def _run_job(job: tuple) -> tuple[int, list[dict]]:
-    name, missing, frames, params = job
-    return frames, run_sequence(name, missing, params)
+def sequence_entries(scenarios: Sequence[Scenario], seeds: int = 1) -> list[dict]:
+    """What the results say of each sequence: name, type, frames, and the seeds it runs with
+    (the scenario's seed, then the next ``seeds - 1``)."""
+    if seeds < 1:
+        raise HandsimError(f"--seeds must be a whole number >= 1, got {seeds}")
+    return [{"name": s.name, "type": s.type, "frames": s.frames,
+             "seeds": [(s.seed + k) % (MAX_SEED + 1) for k in range(seeds)]} for s in scenarios]
+
+
+def run_job(job: tuple) -> list[dict]:
+    """One unit of work: a sequence x seed, every tracker in lockstep (picklable for workers)."""
+    spec, seed, trackers, params, criterion = job
+    return run_sequence(spec, trackers, params, seed, criterion)
 
 
 def assemble(suite: str, trackers: Sequence[str], sequences: list[dict], runs: list[dict],
-             params: Mapping[str, dict] | None = None) -> dict:
-    """The results document: runs in a fixed order and the per-type sums of Table 2."""
+             params: Mapping[str, dict] | None = None,
+             criterion: str = DEFAULT_CRITERION) -> dict:
+    """The results document: runs in a fixed order, per-type sums of Table 2 (each sequence's
+    mean over its seeds) and their 95 % intervals (:mod:`handsim.eval.stats`)."""
     order = {s["name"]: i for i, s in enumerate(sequences)}
     rank = {t: i for i, t in enumerate(trackers)}
-    runs = sorted(runs, key=lambda r: (order[r["sequence"]], rank[r["tracker"]]))
+    runs = sorted(runs, key=lambda r: (order[r["sequence"]], r.get("seed") or 0,
+                                       rank[r["tracker"]]))
     types = sorted({s["type"] for s in sequences})
-    by_type = {t: {ty: 0 for ty in types} for t in trackers}
-    for r in runs:
-        by_type[r["tracker"]][r["type"]] += r["tracked_frames"]
+    by_type = {t: {ty: 0.0 for ty in types} for t in trackers}
+    for t in trackers:
+        for s in sequences:
+            got = [r["tracked_frames"] for r in runs
+                   if r["tracker"] == t and r["sequence"] == s["name"]]
+            if got:
+                by_type[t][s["type"]] += sum(got) / len(got)
+    by_type = {t: {ty: _number(v) for ty, v in row.items()} for t, row in by_type.items()}
     frames = {ty: sum(s["frames"] for s in sequences if s["type"] == ty) for ty in types}
     return {
         "schema_version": results.SCHEMA_VERSION,
-        "run": results.identity(suite, trackers, params or {}, sequences),
+        "run": results.identity(suite, trackers, params or {}, sequences, criterion),
         "suite": suite,
+        "criterion": criterion,
         "trackers": list(trackers),
         "params": {t: dict((params or {}).get(t, {})) for t in trackers},
         "sequences": sequences,
         "frames_by_type": frames,
         "runs": runs,
         "by_type": by_type,
+        "intervals": {t: stats.shares(runs, sequences, t) for t in trackers},
         "paper": {"table1_frames": paper.FRAMES, "table2": paper.TABLE2,
                   "ms_per_frame": paper.MS_PER_FRAME},
     }
+
+
+def _number(v: float) -> int | float:
+    return int(v) if float(v).is_integer() else round(v, 1)
 
 
 def write_json(path: Path, data: dict) -> None:
@@ -101,79 +118,55 @@ def write_json(path: Path, data: dict) -> None:
         tmp.write_text(json.dumps(data, indent=1))
 
 
-def load_suite(suite: str) -> tuple[list[str], list]:
-    """The suite's scenario specs and scenarios; two with one name would collide in results."""
-    names = suite_scenarios(suite)
-    scenarios = [load_scenario(n) for n in names]
-    first: dict[str, str] = {}
-    for spec, s in zip(names, scenarios, strict=True):
-        if s.name in first:
-            raise HandsimError(f"{first[s.name]} and {spec} are both named {s.name!r}; give each "
-                               "scenario its own name (the name key, or the file name)")
-        first[s.name] = spec
-    return names, scenarios
-
-
-def bench(suite: str = "quick", trackers: Sequence[str] = ("htfoa", "fof", "msepf", "camshift"),
+def bench(suite: str | Sequence[Scenario] = "quick",
+          trackers: Sequence[str] = ("htfoa", "fof", "msepf", "camshift"),
           jobs: int | None = None, out: Path = Path("results"), resume: bool = False,
           params: Mapping[str, dict] | None = None,
-          progress: Callable[[int], None] | None = None, force: bool = False) -> dict:
+          progress: Callable[[int], None] | None = None, force: bool = False, seeds: int = 1,
+          criterion: str = DEFAULT_CRITERION, executor: str = "local",
+          address: str | None = None, name: str | None = None) -> dict:
     """Run the bench, writing ``out/results.json`` as sequences finish; returns the results.
 
-    An ``out`` holding another run's results is refused unless ``force`` (which replaces them);
-    ``resume`` keeps the runs already saved for this very run.
+    ``suite`` is a suite name, folder or file, or a list of scenarios (then ``name`` names
+    it). An ``out`` holding another run's results is refused unless ``force`` (which replaces
+    them); ``resume`` keeps the runs already saved for this very run. Every scenario runs with
+    ``seeds`` seeds; ``criterion`` (``hull`` or ``mask``) is the one the tables show (runs keep
+    both).
     """
+    if criterion not in CRITERIA:
+        raise HandsimError(f"--criterion must be one of {', '.join(CRITERIA)}, got {criterion!r}")
     trackers = list(trackers)
     check_trackers(trackers, params)
-    names, scenarios = load_suite(suite)
-    sequences = [{"name": s.name, "type": s.type, "frames": s.frames, "seed": s.seed}
-                 for s in scenarios]
+    label = suite if isinstance(suite, str) else (name or "scenarios")
+    specs, scenarios = load_suite(suite)
+    sequences = sequence_entries(scenarios, seeds)
     path = out / RESULTS
-    run = results.identity(suite, trackers, params or {}, sequences)
+    run = results.identity(label, trackers, params or {}, sequences, criterion)
     runs = results.previous_runs(path, run, resume, force)
     out.mkdir(parents=True, exist_ok=True)
     if force:  # the replaced run's pictures must not stand beside the new results
-        for name in (RESULTS, *results.PICTURES):
-            (out / name).unlink(missing_ok=True)
-    done = {(r["sequence"], r["tracker"]) for r in runs}
+        for stale in (RESULTS, *results.PICTURES):
+            (out / stale).unlink(missing_ok=True)
+    done = {(r["sequence"], r.get("seed"), r["tracker"]) for r in runs}
     todo = []
-    for name, s in zip(names, scenarios, strict=True):
-        missing = [t for t in trackers if (s.name, t) not in done]
-        if missing:
-            todo.append((name, missing, s.frames))
-        elif progress:
-            progress(s.frames)
-    write_json(path, assemble(suite, trackers, sequences, runs, params))
-    jobs = max(1, jobs or os.cpu_count() or 1)
-    if jobs == 1 or len(todo) <= 1:
-        for name, missing, frames in todo:
-            runs += run_sequence(name, missing, params)
-            write_json(path, assemble(suite, trackers, sequences, runs, params))
-            if progress:
-                progress(frames)
-    else:
-        # Longest first, so that the last sequence to finish is a short one.
-        work = [(name, missing, frames, params)
-                for name, missing, frames in sorted(todo, key=lambda t: -t[2])]
-        pool = get_context("spawn").Pool(jobs, initializer=_worker_init,
-                                          initargs=(os.getpid(),))
-        try:
-            finished = pool.imap_unordered(_run_job, work)
-            for _ in work:
-                while True:  # a wait with a timeout, so that Ctrl-C gets through at once
-                    try:
-                        frames, done_runs = finished.next(timeout=POLL_S)
-                        break
-                    except multiprocessing.TimeoutError:
-                        continue
-                runs += done_runs
-                write_json(path, assemble(suite, trackers, sequences, runs, params))
-                if progress:
-                    progress(frames)
-            pool.close()
-        except BaseException:  # Ctrl-C or a failed sequence: stop the workers now
-            pool.terminate()
-            raise
-        finally:
-            pool.join()
-    return assemble(suite, trackers, sequences, runs, params)
+    for spec, s, entry in zip(specs, scenarios, sequences, strict=True):
+        for seed in entry["seeds"]:
+            missing = [t for t in trackers if (s.name, seed, t) not in done]
+            if missing:
+                todo.append((spec, seed, missing, params, criterion))
+            elif progress:
+                progress(s.frames)
+    frames_of = {s.name: s.frames for s in scenarios}
+    write_json(path, assemble(label, trackers, sequences, runs, params, criterion))
+    # Longest first, so that the last job to finish is a short one.
+    todo.sort(key=lambda job: -frames_of[_name(job[0])])
+    for job, new in executors.run(run_job, todo, executor, jobs, address):
+        runs += new
+        write_json(path, assemble(label, trackers, sequences, runs, params, criterion))
+        if progress:
+            progress(frames_of[_name(job[0])])
+    return assemble(label, trackers, sequences, runs, params, criterion)
+
+
+def _name(spec) -> str:
+    return spec.name if isinstance(spec, Scenario) else load_scenario(spec).name

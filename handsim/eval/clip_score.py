@@ -1,9 +1,9 @@
 """Scoring a tracker on an annotated clip (a video or a folder of frames), as the bench does.
 
 The tracker starts from the true box of the first fully visible frame. With the hand masks
-that ``handtrack render --masks`` writes, "on the hand" is the bench's mask test, so a rendered
-clip scores exactly as the bench scored its sequence; with boxes only (real, hand-annotated
-clips) it is the centroid falling inside the true box.
+that ``handtrack render --masks`` writes, "on the hand" is the bench's test (hull or mask), so
+a rendered clip scores exactly as the bench scored its sequence; with boxes only (real,
+hand-annotated clips) it is the centroid falling inside the true box.
 """
 
 from __future__ import annotations
@@ -24,8 +24,12 @@ MIN_BOX_PX = 4
 
 
 def score_clip(video: str, truth_path: Path, tracker_name: str = "htfoa",
-               masks_path: Path | None = None, params: dict | None = None) -> dict:
+               masks_path: Path | None = None, params: dict | None = None,
+               criterion: str = "hull") -> dict:
     """The bench's metrics for one tracker on one annotated clip.
+
+    With masks, ``criterion`` is the bench's (``hull`` or ``mask``); with boxes only, on the
+    hand means inside the true box (``criterion`` is reported as ``box``).
 
     The truth must have one row per frame of the clip, and masks (if given) one mask of the
     frame's size per frame; the start box is clipped to the frame. Anything else is a
@@ -55,7 +59,10 @@ def score_clip(video: str, truth_path: Path, tracker_name: str = "htfoa",
             raise HandsimError(f"{truth_path}: the target is never fully visible (no row with "
                                "visible 1 and a box), so there is nowhere to start")
         box = _start_box(truth.box[start], w, h, truth_path, start)
-        run, n = _run(src, t, truth, masks, start, box, video, truth_path, masks_path)
+        if criterion not in ("hull", "mask"):
+            raise HandsimError(f"criterion must be hull or mask, got {criterion!r}")
+        run, n = _run(src, t, truth, masks, start, box, video, truth_path, masks_path,
+                      criterion)
     except HandsimError:
         raise
     except ValueError as exc:  # a tracker refusing the clip's frames (too small, not RGB)
@@ -69,7 +76,8 @@ def score_clip(video: str, truth_path: Path, tracker_name: str = "htfoa",
     if n != len(truth):
         raise HandsimError(f"{truth_path} has {len(truth)} rows but {video} has {n} frames; "
                            "the truth needs one row per frame")
-    return {"sequence": str(video), "tracker": tracker_name, **run}
+    return {"sequence": str(video), "tracker": tracker_name,
+            "criterion": criterion if masks is not None else "box", **run}
 
 
 def _start_box(box: np.ndarray, w: int, h: int, truth_path: Path, k: int) -> tuple[int, ...]:
@@ -83,7 +91,8 @@ def _start_box(box: np.ndarray, w: int, h: int, truth_path: Path, k: int) -> tup
     return xi, yi, int(np.floor(x1)) - xi, int(np.floor(y1)) - yi
 
 
-def _run(src, t, truth, masks, start, box, video, truth_path, masks_path) -> tuple[dict, int]:
+def _run(src, t, truth, masks, start, box, video, truth_path, masks_path, criterion
+         ) -> tuple[dict, int]:
     n = 0
     centroids, lost, on = [], [], []
     spent = 0.0
@@ -110,7 +119,7 @@ def _run(src, t, truth, masks, start, box, video, truth_path, masks_path) -> tup
             c = np.array(r.centroid)
         centroids.append(tuple(c))
         lost.append(bool(r.lost) and k > start)
-        on.append(k == start or _on_target(c, k, truth, masks))
+        on.append(k == start or _on_target(c, k, truth, masks, criterion))
     if n <= start:
         return {}, n
     c = np.array(centroids, float)
@@ -122,10 +131,11 @@ def _run(src, t, truth, masks, start, box, video, truth_path, masks_path) -> tup
     return run, n
 
 
-def _on_target(c: np.ndarray, k: int, truth, masks) -> bool:
+def _on_target(c: np.ndarray, k: int, truth, masks, criterion: str) -> bool:
     if not np.all(np.isfinite(c)):
         return False
     if masks is not None:
-        return masks.contains(k, int(np.floor(c[0])), int(np.floor(c[1])))
+        x, y = int(np.floor(c[0])), int(np.floor(c[1]))
+        return masks.hull_contains(k, x, y) if criterion == "hull" else masks.contains(k, x, y)
     x, y, w, h = truth.box[k]
     return bool(np.isfinite(x) and x <= c[0] < x + w and y <= c[1] < y + h)

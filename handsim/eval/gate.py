@@ -34,8 +34,8 @@ class Change:
 class Comparison:
     changes: list[Change]
     tolerance: int
-    #: Tracked frames of each (sequence, tracker) run in the baseline.
-    baseline_tracked: dict[tuple[str, str], int] = field(default_factory=dict)
+    #: Tracked frames of each (sequence, seed, tracker) run in the baseline.
+    baseline_tracked: dict[tuple[str, object, str], int] = field(default_factory=dict)
     only_baseline: dict[str, list[str]] = field(default_factory=dict)  # "trackers"/"sequences"
     only_now: dict[str, list[str]] = field(default_factory=dict)
 
@@ -44,19 +44,21 @@ class Comparison:
         return [c for c in self.changes if c.regression]
 
 
-def _by_key(results: Mapping) -> dict[tuple[str, str], Mapping]:
-    return {(r["sequence"], r["tracker"]): r for r in results["runs"]}
+def _by_key(results: Mapping) -> dict[tuple[str, object, str], Mapping]:
+    return {(r["sequence"], r.get("seed"), r["tracker"]): r for r in results["runs"]}
 
 
 def compare(now: Mapping, baseline: Mapping, tolerance: int) -> Comparison:
-    """Per tracker and type, tracked frames now against the baseline on shared sequences."""
+    """Per tracker and type, tracked frames now against the baseline on the sequence x seed
+    runs both hold."""
     a, b = _by_key(baseline), _by_key(now)
-    seq_a, seq_b = {s for s, _ in a}, {s for s, _ in b}
-    trk_a, trk_b = {t for _, t in a}, {t for _, t in b}
-    shared_seq, shared_trk = seq_a & seq_b, [t for t in now["trackers"] if t in trk_a]
+    seq_a, seq_b = {s for s, _, _ in a}, {s for s, _, _ in b}
+    trk_a, trk_b = {t for _, _, t in a}, {t for _, _, t in b}
+    shared_trk = [t for t in now["trackers"] if t in trk_a]
+    episodes = sorted({(s, k) for s, k, _ in a} & {(s, k) for s, k, _ in b}, key=str)
     changes = []
     for t in shared_trk:
-        keys = [(s, t) for s in sorted(shared_seq) if (s, t) in a and (s, t) in b]
+        keys = [(s, k, t) for s, k in episodes if (s, k, t) in a and (s, k, t) in b]
         types = sorted({b[k]["type"] for k in keys})
         for ty in [*types, "total"]:
             ks = [k for k in keys if ty == "total" or b[k]["type"] == ty]
@@ -89,20 +91,19 @@ def report(c: Comparison, baseline: Path) -> str:
 def junit(results: Mapping, comparison: Comparison | None = None) -> ET.ElementTree:
     """One test case per tracker x sequence x seed; failed runs and (with a baseline) runs
     that lost more than the tolerance are failures."""
-    seeds = {s["name"]: s.get("seed") for s in results["sequences"]}
     base = comparison.baseline_tracked if comparison is not None else {}
     suite = ET.Element("testsuite", name="handtrack bench", tests=str(len(results["runs"])))
     failures = 0
     for r in results["runs"]:
         case = ET.SubElement(suite, "testcase", classname=f"handtrack.{r['tracker']}",
-                             name=f"{r['sequence']} seed {seeds.get(r['sequence'])}",
+                             name=f"{r['sequence']} seed {r.get('seed')}",
                              time=f"{r['ms_per_frame'] * r['frames'] / 1000:.3f}")
         props = ET.SubElement(case, "properties")
         for key in ("type", "frames", "tracked_frames", "judged_frames", "on_hand_fraction",
                     "precision_20px", "lost_at", "lost_cause"):
             ET.SubElement(props, "property", name=key, value=str(r.get(key)))
         why = r.get("failed")
-        old = base.get((r["sequence"], r["tracker"]))
+        old = base.get((r["sequence"], r.get("seed"), r["tracker"]))
         if why:
             ET.SubElement(case, "failure", message=why, type="failed")
         elif old is not None and r["tracked_frames"] < old - comparison.tolerance:

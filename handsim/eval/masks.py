@@ -11,9 +11,17 @@ import io
 import zipfile
 from pathlib import Path
 
+import cv2
 import numpy as np
 
 from handsim.errors import HandsimError
+
+
+def _member(name: str) -> zipfile.ZipInfo:
+    """A zip member with a fixed time stamp: the same masks give the same file, byte for byte."""
+    info = zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0))
+    info.compress_type = zipfile.ZIP_DEFLATED
+    return info
 
 
 class MaskWriter:
@@ -27,7 +35,7 @@ class MaskWriter:
     def __init__(self, path: Path, n: int, shape: tuple[int, int]) -> None:
         self.n, self.shape, self.written = n, tuple(shape), 0
         self._zip = zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED)
-        self._bits = self._zip.open("bits.npy", "w", force_zip64=True)
+        self._bits = self._zip.open(_member("bits.npy"), "w", force_zip64=True)
         header = {"descr": "|u1", "fortran_order": False,
                   "shape": (n, shape[0], (shape[1] + 7) // 8)}
         np.lib.format.write_array_header_1_0(self._bits, header)
@@ -50,7 +58,7 @@ class MaskWriter:
         if self.complete:
             buf = io.BytesIO()
             np.save(buf, np.array((self.n, *self.shape)))
-            self._zip.writestr("shape.npy", buf.getvalue())
+            self._zip.writestr(_member("shape.npy"), buf.getvalue())
         self._zip.close()
 
 
@@ -70,6 +78,8 @@ class PackedMasks:
     def __init__(self, bits: np.ndarray, shape: tuple[int, int, int]) -> None:
         self.bits = bits
         self.shape = shape
+        self._hull_frame: int | None = None
+        self._hull: np.ndarray | None = None
 
     def __len__(self) -> int:
         return self.shape[0]
@@ -78,6 +88,17 @@ class PackedMasks:
         """Whether pixel (x, y) of frame ``k`` is on the hand (False outside the frame)."""
         h, w = self.shape[1:]
         return bool(0 <= x < w and 0 <= y < h and self.bits[k, y, x >> 3] >> (7 - (x & 7)) & 1)
+
+    def hull_contains(self, k: int, x: int, y: int) -> bool:
+        """Whether pixel (x, y) lies inside the convex hull of frame ``k``'s hand (the bench's
+        ``hull`` criterion); one frame is unpacked at a time."""
+        if self._hull_frame != k:
+            mask = np.unpackbits(self.bits[k], axis=-1)[:, :self.shape[2]]
+            pts = cv2.findNonZero(mask)
+            self._hull_frame, self._hull = k, None if pts is None else cv2.convexHull(pts)
+        if self._hull is None:
+            return False
+        return cv2.pointPolygonTest(self._hull, (float(x), float(y)), False) >= 0
 
 
 def load_masks(path: Path) -> PackedMasks:

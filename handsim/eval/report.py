@@ -18,22 +18,38 @@ def _pct(num: float, den: float) -> str:
     return f"{100 * num / den:.1f} %" if den else "-"
 
 
+def _n(v: float) -> str:
+    return str(int(v)) if float(v).is_integer() else f"{v:.1f}"
+
+
+def _interval(iv: Sequence[float] | None) -> str:
+    return f"{100 * iv[0]:.1f} % [{100 * iv[1]:.1f}, {100 * iv[2]:.1f}]" if iv else "-"
+
+
+def _seeds(results: Mapping) -> int:
+    return max((len(s.get("seeds", [None])) for s in results["sequences"]), default=1)
+
+
 def table2(results: Mapping) -> str:
-    """Markdown table in Table 2's layout: trackers x types, total, % of frames, ms/frame."""
+    """Markdown table in Table 2's layout: trackers x types, total, % of frames, ms/frame;
+    then each type's share with its 95 % interval beside the paper's."""
     types = list(results["frames_by_type"])
     frames = results["frames_by_type"]
     total_frames = sum(frames.values())
+    seeds = _seeds(results)
+    criterion = results.get("criterion", "mask")
     head = "| tracker | " + " | ".join(types) + " | total | % of frames | ms/frame |"
     rule = "|---|" + "---:|" * (len(types) + 3)
-    lines = [f"Tracked frames until first loss, summed per video type "
-             f"(suite `{results['suite']}`, {total_frames} frames; paper: Table 2 on "
+    per = f", mean of {seeds} seeds per sequence" if seeds > 1 else ""
+    lines = [f"Tracked frames until first loss ({criterion} criterion), summed per video type "
+             f"(suite `{results['suite']}`, {total_frames} frames{per}; paper: Table 2 on "
              f"{sum(paper.FRAMES.values())} real frames).", "", head, rule]
     for t in results["trackers"]:
         row = results["by_type"][t]
         total = sum(row.values())
         ms = [r["ms_per_frame"] for r in results["runs"] if r["tracker"] == t]
-        lines.append(f"| {t} | " + " | ".join(str(row[ty]) for ty in types)
-                     + f" | {total} | {_pct(total, total_frames)} | "
+        lines.append(f"| {t} | " + " | ".join(_n(row[ty]) for ty in types)
+                     + f" | {_n(total)} | {_pct(total, total_frames)} | "
                      + (f"{np.median(ms):.2f}" if ms else "-") + " |")
         if t in paper.TABLE2:
             p = paper.TABLE2[t]
@@ -42,16 +58,23 @@ def table2(results: Mapping) -> str:
             pframes = sum(paper.FRAMES.get(ty, 0) for ty in types)
             lines.append(f"| {t} (paper) | " + " | ".join(cells) + f" | {ptotal} | "
                          f"{_pct(ptotal, pframes)} | {paper.MS_PER_FRAME.get(t, '-')} |")
-    lines += ["", "Share of each type's frames tracked (ours / paper):", "",
-              "| tracker | " + " | ".join(types) + " |", "|---|" + "---:|" * len(types)]
+    lines += ["", "Share of each type's frames tracked, with its 95 % bootstrap interval over "
+              "sequences and seeds (ours / paper; * where the paper's share lies outside our "
+              "interval):", "",
+              "| tracker | " + " | ".join(types) + " | total |",
+              "|---|" + "---:|" * (len(types) + 1)]
     for t in results["trackers"]:
-        row = results["by_type"][t]
+        iv = results.get("intervals", {}).get(t, {})
         cells = []
-        for ty in types:
-            ours = _pct(row[ty], frames[ty])
-            theirs = (_pct(paper.TABLE2[t][ty], paper.FRAMES[ty]) if t in paper.TABLE2
-                      and ty in paper.FRAMES else "-")
-            cells.append(f"{ours} / {theirs}")
+        for ty in [*types, "total"]:
+            theirs, outside = "-", ""
+            if t in paper.TABLE2 and (ty in paper.FRAMES or ty == "total"):
+                keys = [k for k in types if k in paper.FRAMES] if ty == "total" else [ty]
+                share = sum(paper.TABLE2[t][k] for k in keys) / sum(paper.FRAMES[k] for k in keys)
+                theirs = f"{100 * share:.1f} %"
+                if ty in iv and not iv[ty][1] <= share <= iv[ty][2]:
+                    outside = " *"
+            cells.append(f"{_interval(iv.get(ty))} / {theirs}{outside}")
         lines.append(f"| {t} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -66,7 +89,8 @@ def parse_table2(text: str) -> dict[str, dict[str, int]]:
         if cells[0] == "tracker":
             break
         if not cells[0].endswith("(paper)"):
-            out[cells[0]] = {ty: int(v) for ty, v in zip(types, cells[1:], strict=False)}
+            out[cells[0]] = {ty: float(v) if "." in v else int(v)
+                             for ty, v in zip(types, cells[1:], strict=False)}
     return out
 
 
@@ -89,9 +113,16 @@ def plot_table2(results: Mapping, path: Path) -> None:
     fig, ax = plt.subplots(figsize=(11, 4.5), dpi=100)
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for i, t in enumerate(trackers):
-        ours = [results["by_type"][t][ty] / results["frames_by_type"][ty] for ty in types]
+        ours = np.array([results["by_type"][t][ty] / results["frames_by_type"][ty]
+                         for ty in types])
         pos = x - 0.4 + width * (i + 0.5)
-        ax.bar(pos, ours, width * 0.9, color=colours[i % len(colours)], label=f"{t} (ours)")
+        iv = results.get("intervals", {}).get(t, {})
+        err = None
+        if all(ty in iv for ty in types):
+            lo, hi = (np.array([iv[ty][j] for ty in types]) for j in (1, 2))
+            err = np.vstack([np.clip(ours - lo, 0, None), np.clip(hi - ours, 0, None)])
+        ax.bar(pos, ours, width * 0.9, color=colours[i % len(colours)], label=f"{t} (ours)",
+               yerr=err, capsize=2, error_kw={"elinewidth": 0.8})
         if t in paper.TABLE2:
             theirs = [paper.TABLE2[t][ty] / paper.FRAMES[ty] for ty in types]
             ax.scatter(pos, theirs, marker="_", s=220, linewidths=2.5, color="black",
@@ -100,7 +131,8 @@ def plot_table2(results: Mapping, path: Path) -> None:
     ax.set_xlabel("video type (speed quick, posture change, short sleeves)")
     ax.set_ylabel("share of frames tracked until first loss")
     ax.set_ylim(0, 1)
-    ax.set_title(f"Table 2 on suite '{results['suite']}': bars ours, black ticks the paper")
+    ax.set_title(f"Table 2 on suite '{results['suite']}' ({results.get('criterion', 'mask')} "
+                 "criterion): bars ours with 95 % intervals, black ticks the paper")
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     fig.savefig(path)
@@ -138,18 +170,26 @@ def figure3(tracker: str, param: str, values: Sequence, by_value: Sequence[Mappi
     type's largest sum over the values tried, so the best value of each type reaches 1.
     """
     types = list(by_value[0]["frames_by_type"])
+    frames = np.array([by_value[0]["frames_by_type"][ty] for ty in types], float)
     sums = np.array([[r["by_type"][tracker][ty] for ty in types] for r in by_value], float)
-    heights = sums / np.maximum(sums.max(axis=0, keepdims=True), 1)
+    top = np.maximum(sums.max(axis=0, keepdims=True), 1)
+    heights = sums / top
+    # The 95 % intervals of each share, in the same units as the heights.
+    bounds = np.array([[[r.get("intervals", {}).get(tracker, {}).get(ty, [np.nan] * 3)[j]
+                         for ty in types] for r in by_value] for j in (1, 2)], float)
+    lo, hi = bounds * frames / top
     lines = [f"{tracker}: {param} swept; column heights as eq. 14 (per type, best = 1).", "",
              f"| {param} | " + " | ".join(types) + " | total frames |",
              "|---|" + "---:|" * (len(types) + 1)]
     for v, h, s in zip(values, heights, sums, strict=True):
-        lines.append(f"| {v} | " + " | ".join(f"{x:.2f}" for x in h) + f" | {int(s.sum())} |")
+        lines.append(f"| {v} | " + " | ".join(f"{x:.2f}" for x in h) + f" | {_n(s.sum())} |")
     best = values[int(np.argmax(sums.sum(axis=1)))]
     lines += ["", f"Best {param} by total tracked frames: {best} (paper, N_nby: "
               f"{paper.N_NBY_BEST})."]
     return "\n".join(lines), {"types": types, "values": list(values),
-                              "heights": heights.round(4).tolist(), "sums": sums.tolist()}
+                              "heights": heights.round(4).tolist(), "sums": sums.tolist(),
+                              "heights_low": np.nan_to_num(lo, nan=0).round(4).tolist(),
+                              "heights_high": np.nan_to_num(hi, nan=0).round(4).tolist()}
 
 
 def plot_figure3(param: str, fig3: Mapping, path: Path) -> None:
@@ -158,13 +198,18 @@ def plot_figure3(param: str, fig3: Mapping, path: Path) -> None:
     x = np.arange(len(types))
     width = 0.8 / len(values)
     fig, ax = plt.subplots(figsize=(10, 4.5), dpi=100)
+    lo = np.array(fig3.get("heights_low", heights))
+    hi = np.array(fig3.get("heights_high", heights))
     for i, v in enumerate(values):
-        ax.bar(x - 0.4 + width * (i + 0.5), heights[i], width * 0.9, label=f"{param}={v}")
+        err = np.vstack([np.clip(heights[i] - lo[i], 0, None), np.clip(hi[i] - heights[i], 0,
+                                                                         None)])
+        ax.bar(x - 0.4 + width * (i + 0.5), heights[i], width * 0.9, label=f"{param}={v}",
+               yerr=err, capsize=2, error_kw={"elinewidth": 0.8})
     ax.set_xticks(x, types)
     ax.set_xlabel("video type")
     ax.set_ylabel("height (eq. 14)")
-    ax.set_ylim(0, 1.05)
-    ax.set_title(f"Figure 3: {param} swept")
+    ax.set_ylim(0, max(1.05, float(np.max(hi)) + 0.05))
+    ax.set_title(f"Figure 3: {param} swept (bars: 95 % intervals)")
     ax.legend(fontsize=8, ncol=len(values))
     fig.tight_layout()
     fig.savefig(path)

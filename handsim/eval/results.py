@@ -1,7 +1,7 @@
 """The bench's ``results.json``: what makes two runs the same run, and checks of a saved one.
 
 A run is identified by its suite, trackers, tracker parameters, sequences (name, type, frames,
-seed) and scoring criterion. A folder that holds another run's results is never written over
+seeds) and scoring criterion. A folder that holds another run's results is never written over
 without ``--force``; ``--resume`` continues only the same run, and only from a file that passes
 :func:`validate` (schema, keys, and values a real run can have).
 """
@@ -15,13 +15,11 @@ from pathlib import Path
 
 from handsim.errors import HandsimError
 
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 RESULTS = "results.json"
 #: The pictures drawn from a run's results, beside them.
 TABLE2_PNG, PRECISION_PNG = "table2.png", "precision.png"
 PICTURES = (TABLE2_PNG, PRECISION_PNG)
-#: The one criterion so far: the output pixel lies on the hand mask.
-CRITERION = "mask"
 #: What a run record must hold, and the type of each value.
 RUN_KEYS = {"sequence": str, "type": str, "tracker": str, "frames": int, "start": int,
             "tracked_frames": int, "judged_frames": int, "on_hand_fraction": float,
@@ -29,11 +27,11 @@ RUN_KEYS = {"sequence": str, "type": str, "tracker": str, "frames": int, "start"
 
 
 def identity(suite: str, trackers: Sequence[str], params: Mapping[str, dict],
-             sequences: Sequence[Mapping]) -> dict:
+             sequences: Sequence[Mapping], criterion: str) -> dict:
     """What makes two bench runs the same run (their results may be merged or resumed)."""
     return {"suite": suite, "trackers": list(trackers),
             "params": {t: dict(params.get(t, {})) for t in trackers},
-            "sequences": [dict(s) for s in sequences], "criterion": CRITERION}
+            "sequences": [dict(s) for s in sequences], "criterion": criterion}
 
 
 def describe_difference(old: Mapping, new: Mapping) -> str:
@@ -73,6 +71,8 @@ def validate(path: Path, data: Mapping) -> list[dict]:
     run = data["run"]
     frames = {s.get("name"): s.get("frames") for s in run.get("sequences", [])
               if isinstance(s, Mapping)}
+    seeds = {s.get("name"): set(s.get("seeds", [])) for s in run.get("sequences", [])
+             if isinstance(s, Mapping)}
     trackers = set(run.get("trackers", []))
     seen = set()
     out = []
@@ -85,12 +85,13 @@ def validate(path: Path, data: Mapping) -> list[dict]:
             ok = isinstance(v, kind) or (kind is float and isinstance(v, int))
             if not ok or isinstance(v, bool) or (kind is float and not math.isfinite(v)):
                 raise _fail(path, f"{where}.{key} is {v!r}, not a {kind.__name__}")
-        name, n = r["sequence"], r["frames"]
-        if name not in frames or r["tracker"] not in trackers:
-            raise _fail(path, f"{where} is of {name!r} / {r['tracker']!r}, not in this run")
-        if (name, r["tracker"]) in seen:
-            raise _fail(path, f"{where} repeats {name} / {r['tracker']}")
-        seen.add((name, r["tracker"]))
+        name, n, seed = r["sequence"], r["frames"], r.get("seed")
+        if name not in frames or r["tracker"] not in trackers or seed not in seeds[name]:
+            raise _fail(path, f"{where} is of {name!r} seed {seed!r} / {r['tracker']!r}, not in "
+                              "this run")
+        if (name, seed, r["tracker"]) in seen:
+            raise _fail(path, f"{where} repeats {name} seed {seed} / {r['tracker']}")
+        seen.add((name, seed, r["tracker"]))
         start, tracked, judged = r["start"], r["tracked_frames"], r["judged_frames"]
         failed = r.get("failed")
         if failed is not None and not isinstance(failed, str):

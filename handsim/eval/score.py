@@ -23,6 +23,10 @@ CURVE_PX = np.arange(0, 51, 2.0)
 QUICK_PX_PER_FRAME = 15.0
 CAUSE_WINDOW = 15
 LIGHT_CHANGE, LIGHT_BLOCK = 0.05, 6
+#: The metrics of a run that depend on the on-target criterion (the rest, centre error and
+#: precision, do not).
+CRITERION_KEYS = ("tracked_frames", "judged_frames", "on_hand_fraction", "lost_at",
+                  "lost_cause")
 
 
 def start_frame(visible: np.ndarray) -> int | None:

@@ -17,6 +17,11 @@ import numpy as np
 from handsim.errors import HandsimError
 from handsim.eval import score
 
+#: The criteria every run is scored by (see :mod:`handsim.render.truth`); ``hull`` is what a
+#: person judging by eye counts as on the hand, and the bench's default.
+CRITERIA = ("hull", "mask")
+DEFAULT_CRITERION = "hull"
+
 
 def check_trackers(names: Sequence[str], params: Mapping[str, dict] | None = None) -> None:
     """One-line errors for an empty or repeated tracker list, unknown names, bad parameters of
@@ -56,14 +61,21 @@ def failure(name: str, exc: BaseException) -> str:
         f"tracker {name}: {type(exc).__name__}: {text}"
 
 
-def run_sequence(scenario: str, trackers: Sequence[str],
-                 params: Mapping[str, dict] | None = None) -> list[dict]:
-    """Render one sequence and score each tracker on it; one run dict per tracker."""
+def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] | None = None,
+                 seed: int | None = None, criterion: str = DEFAULT_CRITERION) -> list[dict]:
+    """Render one sequence (a scenario name, path or object; ``seed`` default: the scenario's)
+    and score each tracker on it; one run dict per tracker.
+
+    Each run is scored by both criteria (``criteria``: ``hull`` and ``mask``); its top-level
+    ``tracked_frames``, ``judged_frames``, ``on_hand_fraction``, ``lost_at`` and
+    ``lost_cause`` are those of ``criterion``.
+    """
     import tracker
     from handsim.env import HandTrackingEnv
 
     env = HandTrackingEnv(scenario)
     sc = env.scenario
+    seed = sc.seed if seed is None else seed
     n = sc.frames
     made, failed = {}, {}
     for name in trackers:
@@ -76,11 +88,11 @@ def run_sequence(scenario: str, trackers: Sequence[str],
     truth = np.full((n, 2), np.nan)
     visible, over_face, speed, light = (np.zeros(n) for _ in range(4))
     posture: list[str] = []
-    out = {name: {"c": np.full((n, 2), np.nan), "on": np.zeros(n, bool),
+    out = {name: {"c": np.full((n, 2), np.nan), **{c: np.zeros(n, bool) for c in CRITERIA},
                   "lost": np.zeros(n, bool), "s": 0.0} for name in trackers}
     start = None
     action = np.zeros(2, np.float32)
-    obs, info = env.reset(seed=sc.seed)
+    obs, info = env.reset(seed=seed)
     for k in range(n):
         if k:
             obs, _, _, _, info = env.step(action)
@@ -94,7 +106,9 @@ def run_sequence(scenario: str, trackers: Sequence[str],
                 box = tuple(int(v) for v in info["hand_bbox"])
                 for name, t in list(made.items()):
                     if _guard(made, failed, name, k, t.init, obs, box) is not None:
-                        out[name]["c"][k], out[name]["on"][k] = truth[k], True
+                        out[name]["c"][k] = truth[k]
+                        for c in CRITERIA:
+                            out[name][c][k] = True
             continue
         for name, t in list(made.items()):
             t0 = time.perf_counter()
@@ -103,21 +117,29 @@ def run_sequence(scenario: str, trackers: Sequence[str],
             if r is not None:
                 out[name]["c"][k], out[name]["lost"][k] = r.centroid, r.lost
         names = list(made)
-        hits = env.hand_contains(np.array([out[name]["c"][k] for name in names]).reshape(-1, 2))
-        for name, hit in zip(names, hits, strict=True):
-            out[name]["on"][k] = hit
+        points = np.array([out[name]["c"][k] for name in names]).reshape(-1, 2)
+        for c in CRITERIA:
+            for name, hit in zip(names, env.hand_contains(points, c), strict=True):
+                out[name][c][k] = hit
     if start is None:
         raise HandsimError(f"{sc.name}: the hand is never fully visible, nothing to track")
     runs = []
     for name in trackers:
         o = out[name]
-        run = score.score_run(start=start, centroids=o["c"], on_hand=o["on"], lost=o["lost"],
-                              truth_centroids=truth, visible=visible, over_face=over_face,
-                              speed=speed, posture=posture, light=light, seconds=o["s"])
+        by = {c: score.score_run(start=start, centroids=o["c"], on_hand=o[c], lost=o["lost"],
+                                 truth_centroids=truth, visible=visible, over_face=over_face,
+                                 speed=speed, posture=posture, light=light, seconds=o["s"])
+              for c in CRITERIA}
         if name in failed:
             at, why = failed[name]
-            run.update(tracked_frames=0, lost_at=at, lost_cause="failed", failed=why)
-        runs.append({"sequence": sc.name, "type": sc.type, "tracker": name, **run})
+            for c in CRITERIA:
+                by[c].update(tracked_frames=0, lost_at=at, lost_cause="failed")
+        run = {"sequence": sc.name, "seed": seed, "type": sc.type, "tracker": name,
+               **by[criterion],
+               "criteria": {c: {k: by[c][k] for k in score.CRITERION_KEYS} for c in CRITERIA}}
+        if name in failed:
+            run["failed"] = failed[name][1]
+        runs.append(run)
     return runs
 
 

@@ -55,7 +55,7 @@ class ArmLayer:
                         for name in ("palm", "back", "forearm", "crease", "nail")}
         sleeve = np.asarray(sc.person.shirt_rgb, np.float64) * 0.92
         self.colours["sleeve"] = (*map(float, sleeve), 255.0)
-        self.sleeves = sc.sleeves
+        self.sleeve = sc.sleeve_fraction  # 0 short, 1 long, between: where it ends
 
     def draw(self, frame: np.ndarray, pose: HandPose, blur_px, head_offset) -> LayerTruth:
         """Draw the arm and hand into ``frame`` in place; their labels, unclipped."""
@@ -96,17 +96,25 @@ class ArmLayer:
         # Arm: the upper arm from the shoulder, then the forearm, tapered to the wrist.
         arm_w = UPPER_ARM_WIDTH_M * s
         sh, el, wr = px["shoulder"], px["elbow"], px["wrist"]
-        fc, fl = fixed(np.vstack([sh, el, sh + 0.5 * (el - sh)]))
+        cut = sh + 0.5 * (el - sh)  # a short sleeve ends at mid upper arm
+        fc, fl = fixed(np.vstack([sh, el, cut]))
         sh_f, el_f, cut_f = ((fc[i], fl[i]) for i in range(3))
-        if self.sleeves == "short":
+        canvases, origins = (rgb, alpha, label), (corigin, origin)
+        if self.sleeve < 1:  # bare skin where no sleeve covers it
             cap(cut_f, el_f, arm_w, c["forearm"], ARM_SKIN)
-            self._forearm((rgb, alpha, label), el, wr, (corigin, origin), L * s, c["forearm"],
-                          ARM_SKIN)
+            self._forearm(canvases, el, wr, origins, L * s, c["forearm"], ARM_SKIN)
+        upper = float(np.hypot(*(el - cut)))
+        reach = self.sleeve * (upper + float(np.hypot(*(wr - el))))  # [px] past the cut
+        if self.sleeve == 0:
             cap(sh_f, cut_f, arm_w * 1.15, c["sleeve"], CLOTHING)
-        else:
+        elif reach <= upper:  # the sleeve ends on the upper arm
+            end = fixed((cut + (el - cut) * reach / max(upper, 1e-6))[None])
+            cap(sh_f, (end[0][0], end[1][0]), arm_w * 1.15, c["sleeve"], CLOTHING)
+        else:  # over the elbow, down the forearm
             cap(sh_f, el_f, arm_w * 1.15, c["sleeve"], CLOTHING)
-            self._forearm((rgb, alpha, label), el, wr, (corigin, origin), L * s * 1.12,
-                          c["sleeve"], CLOTHING)
+            along = (reach - upper) / max(float(np.hypot(*(wr - el))), 1e-6)
+            self._forearm(canvases, el, wr, origins, L * s * 1.12, c["sleeve"], CLOTHING,
+                          upto=1.0 if self.sleeve == 1 else min(along, 1.0))
         # Hand: palm, fingers, thumb (in front of the palm when it crosses it).
         palm = fix(px["palm"] - corigin)
         cv2.fillPoly(rgb, [palm], c["palm"], cv2.LINE_AA, SHIFT)
@@ -137,15 +145,19 @@ class ArmLayer:
         composite_clipped(frame, rgb, alpha, (cx0 + shift[0], cy0 + shift[1]))
         return LayerTruth((int(x0), int(y0)), label, head_offset)
 
-    def _forearm(self, canvases, elbow, wrist, origins, Ls, colour, value) -> None:
+    def _forearm(self, canvases, elbow, wrist, origins, Ls, colour, value,
+                 upto: float = 1.0) -> None:
         """A tapered forearm, rounded at both ends, on the (colour, alpha, label) canvases.
 
-        ``origins``: the frame positions of the colour (and alpha) canvas and of the label one.
+        ``origins``: the frame positions of the colour (and alpha) canvas and of the label one;
+        ``upto`` < 1 ends it that share of the way to the wrist (a sleeve ending there).
         """
         rgb, alpha, label = canvases
         d = wrist - elbow
         n = np.array([-d[1], d[0]]) / max(float(np.hypot(*d)), 1e-6)
         we, ww = FOREARM_WIDTHS[1] * Ls / 2, FOREARM_WIDTHS[0] * Ls / 2
+        if upto != 1.0:
+            wrist, ww = elbow + d * upto, we + (ww - we) * upto
         quad = np.array([elbow + n * we, wrist + n * ww, wrist - n * ww, elbow - n * we])
         for canvas, origin, col, aa in ((rgb, origins[0], colour, cv2.LINE_AA),
                                         (alpha, origins[0], 255, cv2.LINE_AA),

@@ -48,7 +48,8 @@ class StaticLayers:
         if sc.scene.skin_object != "none":
             self._skin_object(rgb, label, sc.scene.skin_object, rng)
         person.draw_torso(rgb, label, sc.person, self.tone, lay.face_px, lay.body_scale,
-                          sc.sleeves, self.scene.light_direction(), rng)
+                          "short" if sc.sleeve_fraction < 0.5 else "long",
+                          self.scene.light_direction(), rng)
         return rgb, label
 
     def _second_person(self, rgb, label, rng) -> None:

@@ -1,5 +1,9 @@
 """Ground truth from the scene state: the hand mask and what follows from it.
 
+Two criteria say whether a point is "on the hand": ``mask`` (on a hand pixel) and ``hull``
+(inside the convex hull of the visible hand: between two fingers counts, as a person judging
+by eye counts it).
+
 The hand is palm, fingers and thumb, ending at the wrist crease (the paper: wrist and arm skin
 are not hand). Its mask is the moving layer's hard label canvas, drawn with the same primitives
 as the frame, so it is exactly where the hand was drawn, never guessed from pixels.
@@ -76,3 +80,19 @@ def full_mask(truth: HandTruth, frame_shape: tuple[int, int]) -> np.ndarray:
     x0, y0 = truth.mask_origin
     out[y0:y0 + h, x0:x0 + w] = truth.mask
     return out
+
+
+def hand_hull(truth: HandTruth) -> np.ndarray | None:
+    """(K, 1, 2) int32 convex hull of the visible hand in frame pixels, or None if unseen."""
+    if truth.mask.size == 0 or not truth.mask.any():
+        return None
+    pts = cv2.findNonZero(truth.mask.astype(np.uint8))
+    return cv2.convexHull(pts) + np.array(truth.mask_origin, np.int32)
+
+
+def in_hull(hull: np.ndarray | None, point: np.ndarray) -> bool:
+    """Whether ``point`` (x, y) [px] lies inside or on the hull (pixel centres as the mask's)."""
+    if hull is None or not np.all(np.isfinite(point)):
+        return False
+    x, y = np.floor(np.asarray(point, float))
+    return cv2.pointPolygonTest(hull, (float(x), float(y)), False) >= 0

@@ -9,6 +9,7 @@ the sleeves, the motion, and optionally the lighting, camera and scene tables. E
 
 from __future__ import annotations
 
+import dataclasses
 import importlib.util
 import tomllib
 from dataclasses import dataclass, field, replace
@@ -20,10 +21,16 @@ import numpy as np
 from handsim.errors import ScenarioError
 from handsim.world.colour import SKIN_LOCUS_G, SKIN_LOCUS_R, chromaticity, in_skin_locus
 from handsim.world.config import bounded, build, check_fields, one_of
+from handsim.world.factors import apply_factors
 
 #: Peak hand speed of each movement [m/s]. Slow: a hand drifting past the face in 1-3 s, the
 #: paper's slow videos; quick: a sweeping wave or a fast point (a brisk wave peaks near 2 m/s).
 SPEED_BANDS_MPS = {"slow": (0.10, 0.30), "quick": (0.80, 2.00)}
+#: A continuous peak speed (``motion.speed_mps``) counts as Table 1's "quick" above this [m/s]:
+#: midway between the bands, whose gap (0.3-0.8) no shipped scenario uses.
+QUICK_ABOVE_MPS = 0.5
+#: Moves of a continuous-speed scenario peak within this relative spread of ``speed_mps``.
+SPEED_SPREAD = 0.1
 
 POSTURES = ("open", "spread", "relaxed", "fist", "point", "pinch", "thumb_up")
 MOTIONS = ("across_face", "around_face", "free")
@@ -72,13 +79,27 @@ class Motion:
                                                     metadata=bounded(0.2, 30, ordered=True))
     pause_s: tuple[float, float] | None = field(default=None,
                                                metadata=bounded(0.0, 10, ordered=True))  # holds
+    #: Peak speed [m/s] of every move (+/- SPEED_SPREAD), in place of the ``speed`` band.
+    speed_mps: float | None = field(default=None, metadata=bounded(0.05, 4.0))
+    #: How far the path goes over the face: 0 never, 1 the kind's own (across_face: straight
+    #: through to the other side). See :func:`handsim.world.trajectory.waypoints`.
+    face_crossing: float | None = field(default=None, metadata=bounded(0.0, 1.0))
 
     def __post_init__(self) -> None:
         check_fields(self)
 
     @property
+    def speed_class(self) -> str:
+        """``slow`` or ``quick``: the band, or where ``speed_mps`` lies (QUICK_ABOVE_MPS)."""
+        if self.speed_mps is None:
+            return self.speed
+        return "quick" if self.speed_mps > QUICK_ABOVE_MPS else "slow"
+
+    @property
     def speed_range_mps(self) -> tuple[float, float]:
-        return SPEED_BANDS_MPS[self.speed]
+        if self.speed_mps is None:
+            return SPEED_BANDS_MPS[self.speed]
+        return self.speed_mps * (1 - SPEED_SPREAD), self.speed_mps * (1 + SPEED_SPREAD)
 
 
 @dataclass(frozen=True)
@@ -138,6 +159,9 @@ class Scenario:
     person: Person
     seed: int = field(default=0, metadata=bounded(0, 2**31 - 1))
     sleeves: str = field(default="long", metadata=one_of("long", "short"))
+    #: Where the sleeve ends, in place of ``sleeves``: 0 at mid upper arm (short), 1 at the
+    #: wrist (long), between along the arm; Table 1 counts below 0.5 as short.
+    sleeve_length: float | None = field(default=None, metadata=bounded(0.0, 1.0))
     motion: Motion = Motion()
     lighting: Lighting = Lighting()
     camera: CameraConfig = CameraConfig()
@@ -157,11 +181,18 @@ class Scenario:
         return "".join(
             str(int(b))
             for b in (
-                self.motion.speed == "quick",
+                self.motion.speed_class == "quick",
                 self.motion.posture_change,
-                self.sleeves == "short",
+                self.sleeve_fraction < 0.5,
             )
         )
+
+    @property
+    def sleeve_fraction(self) -> float:
+        """Where the sleeve ends: ``sleeve_length``, or 0 (short) / 1 (long)."""
+        if self.sleeve_length is not None:
+            return self.sleeve_length
+        return 0.0 if self.sleeves == "short" else 1.0
 
     def with_frames(self, frames: int) -> Scenario:
         return replace(self, frames=frames)
@@ -193,11 +224,14 @@ def _read_toml(text: str, where: str) -> dict[str, Any]:
         raise ScenarioError(f"{where}: not valid TOML ({exc})") from None
 
 
+def _people_tables() -> dict[str, dict[str, Any]]:
+    return _read_toml((_scenario_root() / PEOPLE_FILE).read_text(), PEOPLE_FILE)
+
+
 def load_people() -> dict[str, Person]:
     """The simulated people of ``scenarios/people.toml``, by name."""
-    data = _read_toml((_scenario_root() / PEOPLE_FILE).read_text(), PEOPLE_FILE)
     return {name: build(Person, {"name": name, **table}, PEOPLE_FILE)
-            for name, table in data.items()}
+            for name, table in _people_tables().items()}
 
 
 def scenario_names(suite: str | None = None) -> list[str]:
@@ -212,22 +246,45 @@ def scenario_names(suite: str | None = None) -> list[str]:
 
 
 def parse_scenario(data: dict[str, Any], where: str, name: str) -> Scenario:
-    """Validate a TOML mapping into a :class:`Scenario`; ``where`` names the source in errors."""
+    """Validate a TOML mapping into a :class:`Scenario`; ``where`` names the source in errors.
+
+    A ``[factors]`` table (:mod:`handsim.world.factors`) is written into the other tables first.
+    """
     data = dict(data)
     data.setdefault("name", name)
     person = data.pop("person", None)
     if isinstance(person, str):
-        people = load_people()
+        people = _people_tables()
         if person not in people:
             raise ScenarioError(
                 f"{where}: 'person' must be one of {', '.join(sorted(people))}; got {person!r}"
             )
-        resolved = people[person]
+        person = {"name": person, **people[person]}
     elif isinstance(person, dict):
-        resolved = build(Person, {"name": "inline", **person}, where, "person.")
+        person = {"name": "inline", **person}
     else:
         raise ScenarioError(f"{where}: 'person' must be a name from {PEOPLE_FILE} or a table")
+    factors = data.pop("factors", None)
+    if factors is not None:
+        data = apply_factors({**{k: dict(v) if isinstance(v, dict) else v
+                                 for k, v in data.items()}, "person": person}, factors, where)
+        person = data.pop("person")
+    resolved = build(Person, person, where, "person.")
     return build(Scenario, data, where, person=resolved)
+
+
+def scenario_to_dict(s: Scenario) -> dict[str, Any]:
+    """``s`` as a plain mapping that :func:`parse_scenario` (or a TOML file) loads back to ``s``:
+    tables for the nested parts, the person inline, unset (None) values left out."""
+    def plain(obj: Any) -> Any:
+        if dataclasses.is_dataclass(obj):
+            return {f.name: plain(getattr(obj, f.name)) for f in dataclasses.fields(obj)
+                    if getattr(obj, f.name) is not None}
+        if isinstance(obj, tuple | list):
+            return [plain(v) for v in obj]
+        return obj
+
+    return plain(s)
 
 
 def load_scenario(spec: str | Path | Scenario) -> Scenario:

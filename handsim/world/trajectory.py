@@ -23,6 +23,9 @@ FACE_HALF_W, FACE_HALF_H = 0.075, 0.11
 SIDE_LEFT_X, SIDE_RIGHT_X = -0.21, 0.18
 #: Opening hold so a tracker can start on a still, fully visible hand, as HandVu's detector [s].
 OPENING_HOLD_S = (0.6, 1.2)
+#: Around the face: the circle's radius in face half-sizes, drawn from [RADIUS_MIN, RADIUS_MAX]
+#: (its edge over the face); free gestures: the share of waypoints over the face.
+RADIUS_MIN, RADIUS_MAX, FREE_OVER_FACE = 0.7, 1.05, 0.33
 #: Pauses at the waypoints [s]: quick gestures pause briefly, slow ones linger.
 PAUSE_S = {"slow": (0.3, 1.0), "quick": (0.1, 0.35)}
 #: Hand roll wobble: amplitude [rad] and periods [s] of two sinusoids.
@@ -43,25 +46,36 @@ def min_jerk(tau: np.ndarray) -> np.ndarray:
     return tau**3 * (10 - 15 * tau + 6 * tau**2)
 
 
-def waypoints(kind: str, rng: np.random.Generator, count: int) -> np.ndarray:
-    """(count, 2) hand-centre waypoints relative to the face centre; the first is the start."""
+def waypoints(kind: str, rng: np.random.Generator, count: int,
+              face_crossing: float | None = None) -> np.ndarray:
+    """(count, 2) hand-centre waypoints relative to the face centre; the first is the start.
+
+    ``face_crossing`` c in [0, 1] (None: 1) says how far the path goes over the face: across
+    the face, the far turning point lies a share c of the way from the near side to the far
+    one (c = 0: the hand stays beside the face; 1: straight through); around it, the circle's
+    radius grows by (RADIUS_MAX - RADIUS_MIN) * (1 - c) (0: clear of the face); free gestures
+    put a share FREE_OVER_FACE * c of their waypoints over the face.
+    """
+    c = 1.0 if face_crossing is None else face_crossing
     start = np.array([SIDE_LEFT_X + rng.uniform(-0.02, 0.01), rng.uniform(-0.06, 0.0)])
     pts = [start]
     if kind == "across_face":  # Figure 1: across the face and back, repeatedly
+        far = SIDE_RIGHT_X if c == 1 else SIDE_LEFT_X + c * (SIDE_RIGHT_X - SIDE_LEFT_X)
         for i in range(1, count):
-            x = (SIDE_RIGHT_X if i % 2 else SIDE_LEFT_X) + rng.uniform(-0.03, 0.03)
+            x = (far if i % 2 else SIDE_LEFT_X) + rng.uniform(-0.03, 0.03)
             pts.append(np.array([x, rng.uniform(-0.07, 0.03)]))
     elif kind == "around_face":  # Figure 2: circling the face, now and then over its edge
         theta, direction = math.pi, -1.0
+        grow = (RADIUS_MAX - RADIUS_MIN) * (1 - c)
         for _ in range(1, count):
             if rng.random() < 0.15:
                 direction = -direction
             theta += direction * rng.uniform(0.6, 1.3)
-            r = rng.uniform(0.7, 1.05)
+            r = rng.uniform(RADIUS_MIN + grow, RADIUS_MAX + grow)
             pts.append(np.array([0.19 * r * math.cos(theta), -0.02 + 0.2 * r * math.sin(theta)]))
     else:  # free gestures in front of the upper body, a third of them over the face
         for _ in range(1, count):
-            if rng.random() < 0.33:
+            if rng.random() < FREE_OVER_FACE * c:
                 pts.append(rng.uniform([-FACE_HALF_W, -FACE_HALF_H], [FACE_HALF_W, FACE_HALF_H]))
             else:
                 pts.append(rng.uniform([-0.27, -0.24], [0.22, 0.08]))
@@ -71,10 +85,10 @@ def waypoints(kind: str, rng: np.random.Generator, count: int) -> np.ndarray:
 def hand_path(motion: Motion, n_samples: int, dt: float, rng: np.random.Generator) -> np.ndarray:
     """(n_samples, 2) hand-centre positions at times k * dt, holds and min-jerk moves."""
     duration = n_samples * dt
-    pause = PAUSE_S[motion.speed] if motion.pause_s is None else motion.pause_s
+    pause = PAUSE_S[motion.speed_class] if motion.pause_s is None else motion.pause_s
     lo, hi = motion.speed_range_mps
     count = max(4, int(duration * hi / 0.15) + 4)  # enough waypoints to fill the clip
-    pts = waypoints(motion.kind, rng, count)
+    pts = waypoints(motion.kind, rng, count, motion.face_crossing)
     # Segments alternate hold (p -> p) and move (p -> q); the first is the opening hold.
     starts, ends, durations = [pts[0]], [pts[0]], [rng.uniform(*OPENING_HOLD_S)]
     for p, q in zip(pts[:-1], pts[1:], strict=True):

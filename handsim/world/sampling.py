@@ -1,0 +1,43 @@
+"""Scenarios drawn at random: every factor from its documented range, for training and for
+robustness tests that should not overfit the shipped suites.
+
+What is drawn, besides the factors (:data:`handsim.world.factors.FACTORS`, their ``sample``
+ranges): the person (one of ``scenarios/people.toml``, their skin tone then set by the
+``skin_tone`` factor), the path kind (across, around or free), whether the posture changes, and
+the scenario's own seed. The clip has RANDOM_FRAMES frames unless ``frames`` is fixed.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from handsim.errors import ScenarioError
+from handsim.world import factors as fx
+from handsim.world.scenario import MOTIONS, Scenario, load_people, parse_scenario
+
+RANDOM_FRAMES = 300  # [frames] 10 s at 30 fps, a quick-suite clip
+CHOICES = ("person", "kind", "posture_change", "frames")
+
+
+def sample_scenario(rng: np.random.Generator, **fixed: Any) -> Scenario:
+    """A scenario drawn from ``rng``; ``fixed`` sets any factor (``speed_mps=1.5``) or choice
+    (``person``, ``kind``, ``posture_change``, ``frames``). The same draws, the same scenario."""
+    unknown = sorted(set(fixed) - set(fx.FACTORS) - set(CHOICES))
+    if unknown:
+        raise ScenarioError(f"sample_scenario: unknown factor {unknown[0]!r}; give one of "
+                            f"{', '.join([*fx.FACTORS, *CHOICES])}")
+    people = sorted(load_people())
+    draws = {"person": people[int(rng.integers(len(people)))],
+             "kind": MOTIONS[int(rng.integers(len(MOTIONS)))],
+             "posture_change": bool(rng.random() < 0.5),
+             "seed": int(rng.integers(0, 2**31 - 1))}
+    values = fx.sample_factors(rng, {k: v for k, v in fixed.items() if k in fx.FACTORS})
+    choice = {**draws, **{k: v for k, v in fixed.items() if k in CHOICES}}
+    data = {"frames": choice.get("frames", RANDOM_FRAMES), "seed": draws["seed"],
+            "person": choice["person"],
+            "motion": {"kind": choice["kind"], "posture_change": choice["posture_change"]},
+            "factors": values}
+    name = f"random/{fx.digest(data)}"
+    return parse_scenario(data, "sample_scenario", name)
