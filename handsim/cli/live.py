@@ -10,9 +10,9 @@ from handsim.cli import args as a
 from handsim.errors import HandsimError
 from handsim.eval import outputs
 
-SCORE_KEYS = ("sequence", "tracker", "criterion", "frames", "start", "tracked_frames", "judged_frames",
-              "on_hand_fraction", "precision_20px", "mean_center_error_px", "ms_per_frame",
-              "lost_at", "lost_cause")
+SCORE_KEYS = ("sequence", "tracker", "criterion", "frames", "start", "tracked_frames",
+              "judged_frames", "on_hand_fraction", "precision_20px", "mean_center_error_px",
+              "ms_per_frame", "lost_at", "lost_cause")
 
 
 def track(ns: argparse.Namespace) -> int:

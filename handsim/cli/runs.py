@@ -117,6 +117,40 @@ def sweep(ns: argparse.Namespace) -> int:
     return 0
 
 
+def stress(ns: argparse.Namespace) -> int:
+    from handsim.eval import stress as st
+    from handsim.eval.bench import bench
+    from handsim.world.scenario import load_scenario
+
+    trackers = a.tracker_list(ns.trackers)
+    params = a.tracker_params(ns.params, trackers)
+    axes = [st.parse_factor(f) for f in ns.factor]
+    base = load_scenario(ns.base)
+    points = st.grid(base, axes)
+    ns.suite = ns.base
+    out = _run_folder(ns)
+    frames = sum(s.frames for _, s in points) * ns.seeds
+    with a.progress(frames, f"stress {base.name}") as bar:
+        res = bench([s for _, s in points], trackers, ns.jobs, out, ns.resume, params,
+                    progress=bar.update, force=ns.force, name=f"stress:{base.name}",
+                    **_run_kwargs(ns))
+    table = st.curves(res, points)
+    breaks = st.breaking_points(axes, table, trackers)
+    doc = {"base": base.name, "factors": [{"name": n, "values": v} for n, v in axes],
+           "trackers": trackers, "criterion": ns.criterion, "seeds": ns.seeds,
+           "break_share": st.BREAK_SHARE, "points": table, "breaking_points": breaks}
+    with outputs.atomic(out / "stress.json") as tmp:
+        tmp.write_text(json.dumps(doc, indent=1))
+    title = (f"{base.name}, {ns.seeds} seed{'s' if ns.seeds > 1 else ''} a point, "
+             f"{ns.criterion} criterion, 95 % bands")
+    with outputs.atomic(out / "stress.png") as tmp:
+        st.plot(axes, table, trackers, title, tmp)
+    print(st.summary(axes, breaks, trackers))
+    _say_failures(res)
+    print(f"\nwrote {out / 'stress.json'}, {out / 'stress.png'}, {out / 'results.json'}")
+    return 0
+
+
 def add_parsers(sub) -> None:
     import tracker
 
@@ -137,3 +171,19 @@ def add_parsers(sub) -> None:
     w.add_argument("values", help="comma-separated values, such as 5,10,15,20,25")
     a.run_options(w)
     w.set_defaults(func=sweep)
+    st = sub.add_parser("stress", help="tracked share against a factor (robustness curves)")
+    st.add_argument("--trackers", default=",".join(tracker.PUBLISHED),
+                    help="comma-separated tracker names or import paths")
+    st.add_argument("--base", default="quick/001", help="the scenario to vary (default "
+                    "quick/001)")
+    st.add_argument("--factor", action="append", required=True,
+                    help="NAME=LOW:HIGH:COUNT or NAME=V1,V2,...; twice for a 2-D grid (factors:"
+                    " speed_mps, light, light_change, light_change_s, temperature_k, noise, "
+                    "face_crossing, clutter, skin_tone, sleeve_length)")
+    a.run_options(st)
+    st.set_defaults(func=stress, out="stress")
+    for action in st._actions:  # stress writes to ./stress by default, not ./results
+        if action.dest == "out":
+            action.default, action.help = "stress", "output folder (default: ./stress)"
+        if action.dest == "suite":
+            action.help = argparse.SUPPRESS
