@@ -40,3 +40,26 @@ def popen_interruptible(cmd: list[str], **kwargs) -> subprocess.Popen:
 @pytest.fixture
 def interruptible():
     return popen_interruptible
+
+
+#: Short scenarios for bench tests: one slow, one quick, one with posture changes.
+TINY_SCENARIOS = {
+    "a": 'frames = 30\nseed = 3\nperson = "wei"\nsleeves = "short"\n',
+    "b": 'frames = 30\nseed = 4\nperson = "mei"\n[motion]\nspeed = "quick"\n',
+    "c": 'frames = 30\nseed = 5\nperson = "lin"\n[motion]\nposture_change = true\n',
+}
+
+
+@pytest.fixture
+def tiny_suite(tmp_path):
+    """A folder suite of the TINY_SCENARIOS named (default a and b), ``frames`` long."""
+
+    def make(names: str = "ab", frames: int = 30):
+        folder = tmp_path / f"suite_{names}_{frames}"
+        folder.mkdir()
+        for name in names:
+            text = TINY_SCENARIOS[name].replace("frames = 30", f"frames = {frames}")
+            (folder / f"{name}.toml").write_text(text)
+        return folder
+
+    return make

@@ -14,33 +14,6 @@ import tracker
 from tracker.api import ProtocolError, TrackResult, as_result
 
 
-class HoldStill:
-    """A tracker in eleven lines: it answers its start box's centre forever."""
-
-    def __init__(self, margin: int = 0) -> None:
-        self.margin = margin
-
-    def init(self, frame, box):
-        x, y, w, h = box
-        self.centre = (x + w / 2, y + h / 2)
-
-    def update(self, frame):
-        return self.centre
-
-
-class Scribbler:
-    def init(self, frame, box):
-        pass
-
-    def update(self, frame):
-        frame[0, 0] = 0  # the bench shows one frame to every tracker: this must not write
-
-
-class NoUpdate:
-    def init(self, frame, box):
-        pass
-
-
 def test_plain_returns_become_results():
     assert as_result((10, 20), "t", (4, 6)).box == (8.0, 17.0, 4, 6)
     r = as_result((10, 20, 30, 40), "t")
@@ -53,7 +26,7 @@ def test_plain_returns_become_results():
 
 def test_an_import_path_makes_a_checked_tracker(synthetic):
     frame, mask = synthetic.frame(200, 240)
-    t = tracker.make(f"{__name__}:HoldStill", margin=3)
+    t = tracker.make("user_trackers:HoldStill", margin=3)
     assert t.inner.margin == 3
     t.init(frame, synthetic.box(mask))
     r = t.update(frame)
@@ -65,9 +38,9 @@ def test_an_import_path_makes_a_checked_tracker(synthetic):
 
 @pytest.mark.parametrize("path, message", [
     ("nosuchmodule_xyz:T", "cannot import module 'nosuchmodule_xyz'"),
-    (f"{__name__}:Missing", "has no 'Missing'"),
-    (f"{__name__}:NoUpdate", "has no update\\(\\) method"),
-    (f"{__name__}:np", "is not a class or function"),
+    ("user_trackers:Missing", "has no 'Missing'"),
+    ("user_trackers:NoUpdate", "has no update\\(\\) method"),
+    ("user_trackers:annotations", "is not a class or function"),
 ])
 def test_bad_import_paths_are_one_line_errors(path, message):
     with pytest.raises(ProtocolError, match=message):
@@ -75,13 +48,13 @@ def test_bad_import_paths_are_one_line_errors(path, message):
 
 
 def test_unknown_parameters_of_a_user_tracker_name_it():
-    with pytest.raises(ProtocolError, match=f"tracker {__name__}:HoldStill: cannot be made"):
-        tracker.make(f"{__name__}:HoldStill", window=3)
+    with pytest.raises(ProtocolError, match="tracker user_trackers:HoldStill: cannot be made"):
+        tracker.make("user_trackers:HoldStill", window=3)
 
 
 def test_a_user_tracker_sees_read_only_frames(synthetic):
     frame, mask = synthetic.frame(200, 240)
-    t = tracker.make(f"{__name__}:Scribbler")
+    t = tracker.make("user_trackers:Scribbler")
     t.init(frame, synthetic.box(mask))
     with pytest.raises(ValueError, match="read-only"):
         t.update(frame)
@@ -96,7 +69,7 @@ def _fake_distribution(root, name, value):
 
 
 def test_a_plugin_with_a_built_in_name_is_ignored_with_a_warning(tmp_path, monkeypatch):
-    _fake_distribution(tmp_path, "htfoa", f"{__name__}:HoldStill")
+    _fake_distribution(tmp_path, "htfoa", "user_trackers:HoldStill")
     monkeypatch.syspath_prepend(str(tmp_path))
     with pytest.warns(UserWarning, match="plugin 'htfoa'.*ignored"):
         names = tracker.names()

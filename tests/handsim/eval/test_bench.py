@@ -15,21 +15,12 @@ from handsim.cli import main
 from handsim.eval import report
 from handsim.eval.bench import bench
 
-TINY = {
-    "a": 'frames = 40\nseed = 3\nperson = "wei"\nsleeves = "short"\n',
-    "b": 'frames = 40\nseed = 4\nperson = "mei"\n[motion]\nspeed = "quick"\n',
-    "c": 'frames = 40\nseed = 5\nperson = "lin"\n[motion]\nposture_change = true\n',
-}
 TRACKERS = ["htfoa", "fof", "msepf", "camshift"]
 
 
 @pytest.fixture
-def suite(tmp_path):
-    folder = tmp_path / "suite"
-    folder.mkdir()
-    for name, text in TINY.items():
-        (folder / f"{name}.toml").write_text(text)
-    return folder
+def suite(tiny_suite):
+    return tiny_suite("abc", frames=40)
 
 
 def _scores(results):

@@ -9,39 +9,10 @@ import pytest
 
 from handsim.cli import main
 
-TINY = {"a": 'frames = 30\nseed = 3\nperson = "wei"\nsleeves = "short"\n',
-        "b": 'frames = 30\nseed = 4\nperson = "mei"\n[motion]\nspeed = "quick"\n'}
-
-
-class HoldStill:
-    """The README's example tracker: it answers its start box's centre."""
-
-    def init(self, frame, box):
-        x, y, w, h = box
-        self.centre = (x + w / 2, y + h / 2)
-
-    def update(self, frame):
-        return self.centre
-
-
-class Crashes:
-    def init(self, frame, box):
-        self.n = 0
-
-    def update(self, frame):
-        self.n += 1
-        if self.n == 3:
-            raise RuntimeError("boom\nsecond line")
-        return (100, 100)
-
 
 @pytest.fixture
-def suite(tmp_path):
-    folder = tmp_path / "suite"
-    folder.mkdir()
-    for name, text in TINY.items():
-        (folder / f"{name}.toml").write_text(text)
-    return folder
+def suite(tiny_suite):
+    return tiny_suite("ab")
 
 
 def _bench(suite, out, trackers, *extra):
@@ -53,7 +24,7 @@ def _bench(suite, out, trackers, *extra):
 def test_a_crashing_user_tracker_is_recorded_and_the_others_are_intact(suite, tmp_path, capsys,
                                                                       jobs):
     assert _bench(suite, tmp_path / "alone", "camshift", "--jobs", "1") == 0
-    crash = f"{__name__}:Crashes"
+    crash = "user_trackers:Crashes"
     assert _bench(suite, tmp_path / "both", f"camshift,{crash}", "--jobs", jobs) == 0
     err = capsys.readouterr().err
     line = [x for x in err.splitlines() if "failed on" in x]
@@ -68,7 +39,7 @@ def test_a_crashing_user_tracker_is_recorded_and_the_others_are_intact(suite, tm
 
 
 def test_a_user_tracker_by_import_path_is_benched_with_its_parameters(suite, tmp_path, capsys):
-    path = f"{__name__}:HoldStill"
+    path = "user_trackers:HoldStill"
     assert _bench(suite, tmp_path / "r", f"{path},camshift", "--jobs", "1") == 0
     assert f"| {path} |" in capsys.readouterr().out
     assert _bench(suite, tmp_path / "p", path, "--jobs", "1", "--params",

@@ -11,17 +11,10 @@ from handsim.cli import main
 from handsim.eval import stats, stress
 from handsim.eval.bench import bench
 
-TINY = {"a": 'frames = 30\nseed = 3\nperson = "wei"\nsleeves = "short"\n',
-        "b": 'frames = 30\nseed = 4\nperson = "mei"\n[motion]\nspeed = "quick"\n'}
-
 
 @pytest.fixture
-def suite(tmp_path):
-    folder = tmp_path / "suite"
-    folder.mkdir()
-    for name, text in TINY.items():
-        (folder / f"{name}.toml").write_text(text)
-    return folder
+def suite(tiny_suite):
+    return tiny_suite("ab")
 
 
 def _runs(tracked):
