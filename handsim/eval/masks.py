@@ -15,6 +15,7 @@ import cv2
 import numpy as np
 
 from handsim.errors import HandsimError
+from handsim.render.truth import mask_hull
 
 
 def _member(name: str) -> zipfile.ZipInfo:
@@ -94,8 +95,8 @@ class PackedMasks:
         ``hull`` criterion); one frame is unpacked at a time."""
         if self._hull_frame != k:
             mask = np.unpackbits(self.bits[k], axis=-1)[:, :self.shape[2]]
-            pts = cv2.findNonZero(mask)
-            self._hull_frame, self._hull = k, None if pts is None else cv2.convexHull(pts)
+            self._hull_frame = k
+            self._hull = mask_hull(mask) if mask.any() else None
         if self._hull is None:
             return False
         return cv2.pointPolygonTest(self._hull, (float(x), float(y)), False) >= 0

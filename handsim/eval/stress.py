@@ -110,17 +110,21 @@ def breaking_points(axes: Sequence[tuple[str, list[float]]], table: Sequence[dic
     return out
 
 
+def _say(value: float | None, start: float) -> str:
+    if value is None:
+        return "never, over the range tried"
+    return f"below from the first value, {value:.3g}" if value == start else f"{value:.3g}"
+
+
 def summary(axes, breaks: Mapping, trackers: Sequence[str]) -> str:
-    first = axes[0][0]
+    first, values = axes[0]
     lines = [f"Where the tracked share first falls below {BREAK_SHARE:.0%} ({first}):"]
     for t in trackers:
         b = breaks[t]
         if len(axes) == 1:
-            lines.append(f"  {t}: " + ("never, over the range tried" if b is None else
-                                        f"{first} = {b:.3g}"))
+            lines.append(f"  {t}: {_say(b, values[0])}")
         else:
-            parts = [f"{axes[1][0]}={w}: " + ("never" if v is None else f"{v:.3g}")
-                     for w, v in b.items()]
+            parts = [f"{axes[1][0]}={w}: {_say(v, values[0])}" for w, v in b.items()]
             lines.append(f"  {t}: " + "; ".join(parts))
     return "\n".join(lines)
 

@@ -86,8 +86,17 @@ def hand_hull(truth: HandTruth) -> np.ndarray | None:
     """(K, 1, 2) int32 convex hull of the visible hand in frame pixels, or None if unseen."""
     if truth.mask.size == 0 or not truth.mask.any():
         return None
-    pts = cv2.findNonZero(truth.mask.astype(np.uint8))
-    return cv2.convexHull(pts) + np.array(truth.mask_origin, np.int32)
+    return mask_hull(truth.mask.astype(np.uint8)) + np.array(truth.mask_origin, np.int32)
+
+
+def mask_hull(mask8: np.ndarray) -> np.ndarray:
+    """(K, 1, 2) int32 convex hull of the nonzero pixels of a uint8 mask (at least one).
+
+    The hull of a pixel set is the hull of its outer boundary pixels, so it is taken over the
+    external contours (a few hundred points) rather than every pixel (tens of thousands).
+    """
+    contours, _ = cv2.findContours(mask8, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+    return cv2.convexHull(np.concatenate(contours))
 
 
 def in_hull(hull: np.ndarray | None, point: np.ndarray) -> bool:
