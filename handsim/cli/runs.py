@@ -55,8 +55,9 @@ def bench(ns: argparse.Namespace) -> int:
     trackers = a.tracker_list(ns.trackers)
     params = a.tracker_params(ns.params, trackers)
     baseline_path = Path(ns.baseline) if ns.baseline else None
-    junit = ns.junit and outputs.output_file("--junit", ns.junit, (".xml",))
     out = _run_folder(ns, {"--baseline": baseline_path})
+    out.mkdir(parents=True, exist_ok=True)  # a report may go inside it (--junit out/r.xml)
+    junit = ns.junit and outputs.output_file("--junit", ns.junit, (".xml",))
     outputs.check_distinct({"--baseline": baseline_path},
                            {"--out results": out / results.RESULTS, "--junit": junit})
     baseline = results.read(baseline_path) if baseline_path else None

@@ -61,7 +61,7 @@ def test_the_gate_passes_on_identical_results_and_fails_on_a_regression(suite, t
                       if r["tracker"] == "fof" else r for r in saved["runs"]]
     (tmp_path / "better.json").write_text(json.dumps(better))
     code = _bench(suite, tmp_path / "worse", "camshift,fof,htfoa", "--jobs", "1", "--baseline",
-                  str(tmp_path / "better.json"), "--junit", str(tmp_path / "r.xml"))
+                  str(tmp_path / "better.json"), "--junit", str(tmp_path / "worse" / "r.xml"))
     out = capsys.readouterr().out
     assert code == 1
     assert "| fof | total |" in out and "REGRESSION" in out
@@ -69,7 +69,7 @@ def test_the_gate_passes_on_identical_results_and_fails_on_a_regression(suite, t
     # within a tolerance of 10 frames per type (5 per sequence), the same drop passes
     assert _bench(suite, tmp_path / "tolerated", "camshift,fof", "--jobs", "1", "--baseline",
                   str(tmp_path / "better.json"), "--tolerance", "10") == 0
-    suite_xml = ET.parse(tmp_path / "r.xml").getroot()
+    suite_xml = ET.parse(tmp_path / "worse" / "r.xml").getroot()  # inside a new --out, as CI
     assert suite_xml.tag == "testsuite" and suite_xml.get("tests") == "6"
     cases = suite_xml.findall("testcase")
     assert {c.get("classname") for c in cases} == {"handtrack.camshift", "handtrack.fof",
