@@ -184,8 +184,8 @@ def figure3(tracker: str, param: str, values: Sequence, by_value: Sequence[Mappi
     for v, h, s in zip(values, heights, sums, strict=True):
         lines.append(f"| {v} | " + " | ".join(f"{x:.2f}" for x in h) + f" | {_n(s.sum())} |")
     best = values[int(np.argmax(sums.sum(axis=1)))]
-    lines += ["", f"Best {param} by total tracked frames: {best} (paper, N_nby: "
-              f"{paper.N_NBY_BEST})."]
+    paper_best = f" (paper: {paper.N_NBY_BEST})" if param == "n_nby" else ""
+    lines += ["", f"Best {param} by total tracked frames: {best}{paper_best}."]
     return "\n".join(lines), {"types": types, "values": list(values),
                               "heights": heights.round(4).tolist(), "sums": sums.tolist(),
                               "heights_low": np.nan_to_num(lo, nan=0).round(4).tolist(),
