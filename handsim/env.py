@@ -66,6 +66,11 @@ class HandTrackingEnv(gym.Env):
     - `hand_velocity` (float64 (2,), px/frame): change of `hand_centroid` since the last frame.
     - `on_hand` (bool): whether the action just scored was on the hand (False at reset).
     - `light_gain` (float): the exposure gain of the light in this frame (1 = nominal).
+    - `hand_keypoints` (float64 (21, 2), px): the hand's 21 keypoints in MediaPipe's order (0
+      wrist; 1-4 thumb CMC, MCP, IP, tip; 5-8 index MCP, PIP, DIP, tip; 9-12 middle; 13-16
+      ring; 17-20 little), where the hand was drawn (also outside the frame).
+    - `hand_keypoints_visible` (bool (21,)): each keypoint inside the frame and not covered by
+      another part of the hand.
     - `scenario` (str) and `type` (str): the scenario's name and its Table 1 type id.
     - `scenario_params` (dict, at `reset` only): the episode's scenario as a plain mapping that
       loads back as a scenario file (`handsim.world.scenario.parse_scenario`, or written as
@@ -240,6 +245,8 @@ class HandTrackingEnv(gym.Env):
             "hand_velocity": np.asarray(velocity, dtype=np.float64).copy(),
             "on_hand": bool(on_hand),
             "light_gain": float(self._scene.lighting.gain[self._scene.frame]),
+            "hand_keypoints": np.array(self._layer.keypoints, dtype=np.float64),
+            "hand_keypoints_visible": gt.keypoint_visibility(self._layer, self._frame.shape[:2]),
             "scenario": self.scenario.name,
             "type": self.scenario.type,
         }

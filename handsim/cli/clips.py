@@ -17,6 +17,8 @@ def render(ns: argparse.Namespace) -> int:
             "--truth": outputs.output_file("--truth", ns.truth, (".csv",)),
             "--preview": ns.preview and outputs.output_file("--preview", ns.preview, (".png",)),
             "--masks": ns.masks and outputs.output_file("--masks", ns.masks, (".npz",)),
+            "--keypoints": ns.keypoints and outputs.output_file("--keypoints", ns.keypoints,
+                                                                (".csv",)),
             "--frames": ns.frames and outputs.empty_folder("--frames", ns.frames)}
     scenario = Path(ns.scenario)
     outputs.check_distinct({"SCENARIO": scenario if scenario.is_file() else None}, outs)
@@ -24,7 +26,7 @@ def render(ns: argparse.Namespace) -> int:
     seed = env.scenario.seed if ns.seed is None else ns.seed
     with a.progress(env.scenario.frames, env.scenario.name) as bar:
         summary = render_clip(env, seed, outs["--out"], outs["--truth"], outs["--preview"],
-                              bar.update, outs["--frames"], outs["--masks"])
+                              bar.update, outs["--frames"], outs["--masks"], outs["--keypoints"])
     wrote = ", ".join(str(p) for p in outs.values() if p is not None)
     print(f"{env.scenario.name} (type {env.scenario.type}, seed {seed}): {summary['frames']} "
           f"frames, hand over the face in {summary['over_face_frames']}; wrote {wrote}")
@@ -51,6 +53,8 @@ def add_parsers(sub) -> None:
     r.add_argument("--frames", default=None, help="also write lossless PNG frames to a new or "
                    "empty folder")
     r.add_argument("--masks", default=None, help="also write the hand masks (.npz), for score")
+    r.add_argument("--keypoints", default=None, help="also write the 21 hand keypoints per "
+                   "frame (.csv: frame,x0,y0,v0,...,x20,y20,v20)")
     r.set_defaults(func=render)
     ls = sub.add_parser("list", help="list the shipped scenarios")
     ls.add_argument("--suite", choices=("quick", "table1", "extra"), default=None)

@@ -13,7 +13,7 @@ import numpy as np
 from handsim.errors import HandsimError
 from handsim.eval.masks import MaskWriter
 from handsim.eval.outputs import atomic
-from handsim.eval.truthfile import TRUTH_HEADER, truth_row
+from handsim.eval.truthfile import KEYPOINT_HEADER, TRUTH_HEADER, keypoint_row, truth_row
 
 #: Contact sheet: thumbnails per row, rows, thumbnail width [px].
 SHEET_COLS, SHEET_ROWS, THUMB_W = 4, 3, 320
@@ -51,13 +51,15 @@ def sheet_frames(n_frames: int) -> set[int]:
 
 def render_clip(env, seed: int, out: Path, truth: Path, preview: Path | None,
                 progress: Callable[[int], None] | None = None, frames_dir: Path | None = None,
-                masks: Path | None = None) -> dict:
+                masks: Path | None = None, keypoints: Path | None = None) -> dict:
     """Roll ``env`` through its scenario, writing video, truth CSV and optional contact sheet.
 
     ``frames_dir`` (a new or empty folder) also receives every frame as a lossless PNG
     (``000000.png`` ...) and ``masks`` the hand masks (:class:`handsim.eval.masks.MaskWriter`,
-    streamed), for exact scoring. Every output is written under a temporary name and renamed
-    into place once the whole clip is rendered: an interrupted render leaves no output at all.
+    streamed), for exact scoring; ``keypoints`` the 21 hand keypoints per frame (CSV, see
+    :data:`~handsim.eval.truthfile.KEYPOINT_HEADER`), for pose estimators. Every output is
+    written under a temporary name and renamed into place once the whole clip is rendered: an
+    interrupted render leaves no output at all.
 
     The action each step is the previous frame's true centroid (or the image centre), so the
     clip is the scenario's, whatever tracker may later watch it.
@@ -71,6 +73,11 @@ def render_clip(env, seed: int, out: Path, truth: Path, preview: Path | None,
         tmp_truth = stack.enter_context(atomic(truth))
         tmp_frames = stack.enter_context(atomic(frames_dir)) if frames_dir else None
         tmp_masks = stack.enter_context(atomic(masks)) if masks else None
+        tmp_kp = stack.enter_context(atomic(keypoints)) if keypoints else None
+        kp_file = stack.enter_context(tmp_kp.open("w", newline="")) if tmp_kp else None
+        kp_rows = csv.writer(kp_file) if kp_file else None
+        if kp_rows:
+            kp_rows.writerow(KEYPOINT_HEADER)
         if tmp_frames is not None:
             tmp_frames.mkdir()
         mask_writer = MaskWriter(tmp_masks, scenario.frames, (h, w)) if masks else None
@@ -92,6 +99,8 @@ def render_clip(env, seed: int, out: Path, truth: Path, preview: Path | None,
                     if mask_writer is not None:
                         mask_writer.write(env.unwrapped.ground_truth()[0])
                     rows.writerow(truth_row(frame, info))
+                    if kp_rows:
+                        kp_rows.writerow(keypoint_row(frame, info))
                     over_face += info["over_face"]
                     if frame in shown:
                         picked.append((frame, obs))

@@ -21,6 +21,9 @@ import numpy as np
 from handsim.errors import HandsimError
 
 TRUTH_HEADER = ("frame", "cx", "cy", "x", "y", "w", "h", "visible")
+#: The keypoint CSV (``handtrack render --keypoints``): per frame the 21 hand keypoints in
+#: MediaPipe's order, x and y [px] and v (1: inside the frame and not covered by the hand).
+KEYPOINT_HEADER = ("frame", *(f"{c}{k}" for k in range(21) for c in ("x", "y", "v")))
 
 
 @dataclass(frozen=True)
@@ -117,3 +120,9 @@ def truth_row(frame: int, info: dict) -> list[str]:
         return [str(frame), "", "", "", "", "", "", "0"]
     # Six significant digits: a fraction just under 1 must not print as 1 (fully visible).
     return [str(frame), f"{c[0]:.2f}", f"{c[1]:.2f}", *(str(int(v)) for v in b), f"{vis:.6g}"]
+
+
+def keypoint_row(frame: int, info: dict) -> list[str]:
+    kp, vis = info["hand_keypoints"], info["hand_keypoints_visible"]
+    return [str(frame), *(f"{v}" for (x, y), seen in zip(kp, vis, strict=True)
+                          for v in (f"{x:.2f}", f"{y:.2f}", int(seen)))]

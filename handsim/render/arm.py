@@ -32,13 +32,41 @@ SHADING_SCALE = 4
 UPPER_ARM_WIDTH_M = 0.075
 
 
+#: Ids of the hand's parts in the part canvas, in drawing order (a later part covers an
+#: earlier one): the palm, the 3 phalanges of each finger (index to little), the thumb's 3.
+PALM_PART = 1
+
+
+def finger_part(f: int, p: int) -> int:
+    return 2 + 3 * f + p
+
+
+def thumb_part(p: int) -> int:
+    return 14 + p
+
+
+#: The parts each of the 21 keypoints (MediaPipe's order: wrist; thumb CMC, MCP, IP, tip; then
+#: index, middle, ring, little: MCP, PIP, DIP, tip) belongs to: it is hidden where another part
+#: covers it.
+KEYPOINT_PARTS = (
+    (PALM_PART,),
+    (PALM_PART, thumb_part(0)), (thumb_part(0), thumb_part(1)), (thumb_part(1), thumb_part(2)),
+    (thumb_part(2),),
+    *((PALM_PART, finger_part(f, 0)) if j == 0 else (finger_part(f, j - 1), finger_part(f, j))
+      if j < 3 else (finger_part(f, 2),) for f in range(4) for j in range(4)),
+)
+
+
 @dataclass(frozen=True)
 class LayerTruth:
-    """The moving layer's hard labels in an unclipped box at ``origin`` (x, y) in the frame."""
+    """The moving layer's hard labels in an unclipped box at ``origin`` (x, y) in the frame,
+    and the hand's 21 keypoints [px, frame coordinates] with the part canvas that hides them."""
 
     origin: tuple[int, int]
     label: np.ndarray  # (h, w) uint8: HAND, ARM_SKIN or CLOTHING, 0 elsewhere
     head_offset: tuple[int, int]
+    keypoints: np.ndarray  # (21, 2) float64 [px]
+    parts: np.ndarray  # (h, w) uint8: the hand part drawn last at each pixel, 0 off the hand
 
 
 class ArmLayer:
@@ -75,6 +103,7 @@ class ArmLayer:
         # the colour canvas only covers what the frame shows.
         origin = np.array([x0, y0], float)
         label = np.zeros((y1 - y0, x1 - x0), np.uint8)
+        parts = np.zeros_like(label)
         cx0, cy0 = max(x0, 0), max(y0, 0)
         cx1, cy1 = max(min(x1, self.width), cx0 + 1), max(min(y1, self.height), cy0 + 1)
         corigin = np.array([cx0, cy0], float)
@@ -82,12 +111,14 @@ class ArmLayer:
         alpha = np.zeros((cy1 - cy0, cx1 - cx0), np.uint8)
         c = self.colours
 
-        def cap(a, b, width, colour, value):
+        def cap(a, b, width, colour, value, part=0):
             """A capsule from a to b; a, b: (colour-canvas, label-canvas) fixed-point points."""
             t = max(1, int(round(width)))
             cv2.line(rgb, a[0], b[0], colour, t, cv2.LINE_AA, SHIFT)
             cv2.line(alpha, a[0], b[0], 255, t, cv2.LINE_AA, SHIFT)
             cv2.line(label, a[1], b[1], value, t, cv2.LINE_8, SHIFT)
+            if part:
+                cv2.line(parts, a[1], b[1], part, t, cv2.LINE_8, SHIFT)
 
         def fixed(points):  # both canvases' fixed-point coordinates, as nested int tuples
             return [tuple(map(tuple, fix(points - o).reshape(-1, 2).tolist()))
@@ -120,6 +151,7 @@ class ArmLayer:
         cv2.fillPoly(rgb, [palm], c["palm"], cv2.LINE_AA, SHIFT)
         cv2.fillPoly(alpha, [palm], 255, cv2.LINE_AA, SHIFT)
         cv2.fillPoly(label, [fix(px["palm"] - origin)], HAND, cv2.LINE_8, SHIFT)
+        cv2.fillPoly(parts, [fix(px["palm"] - origin)], PALM_PART, cv2.LINE_8, SHIFT)
         fc, fl = fixed(px["fingers"])
         back = pose.finger_flexion > math.pi / 2
         for f in range(4):
@@ -127,11 +159,11 @@ class ArmLayer:
                 i = 4 * f + p
                 width = FINGER_WIDTHS[f] * L * s * (1 - 0.08 * p)
                 cap((fc[i], fl[i]), (fc[i + 1], fl[i + 1]), width,
-                    c["back"] if back[f, p] else c["palm"], HAND)
+                    c["back"] if back[f, p] else c["palm"], HAND, finger_part(f, p))
         tc, tl = fixed(px["thumb"])
         for p in range(3):
             cap((tc[p], tl[p]), (tc[p + 1], tl[p + 1]), THUMB_WIDTH * L * s * (1 - 0.08 * p),
-                c["palm"], HAND)
+                c["palm"], HAND, thumb_part(p))
         draw_details(rgb, pose, px, corigin, L * s, c, cam, d, L)
         light = shade8(alpha, self.light, HEIGHT_SIGMA * FINGER_WIDTHS[1] * L * s, self.shading,
                        scale=SHADING_SCALE)
@@ -143,7 +175,8 @@ class ArmLayer:
         if math.hypot(*blur_px) >= BLUR_MIN_PX:
             rgb, alpha, shift = motion_blur(rgb, alpha, *blur_px)
         composite_clipped(frame, rgb, alpha, (cx0 + shift[0], cy0 + shift[1]))
-        return LayerTruth((int(x0), int(y0)), label, head_offset)
+        keypoints = np.vstack([px["wrist"][None], px["thumb"], px["fingers"].reshape(-1, 2)])
+        return LayerTruth((int(x0), int(y0)), label, head_offset, keypoints, parts)
 
     def _forearm(self, canvases, elbow, wrist, origins, Ls, colour, value,
                  upto: float = 1.0) -> None:

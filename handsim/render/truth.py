@@ -8,6 +8,11 @@ The hand is palm, fingers and thumb, ending at the wrist crease (the paper: wris
 are not hand). Its mask is the moving layer's hard label canvas, drawn with the same primitives
 as the frame, so it is exactly where the hand was drawn, never guessed from pixels.
 
+The hand's 21 keypoints (MediaPipe's order: 0 wrist, 1-4 thumb CMC/MCP/IP/tip, 5-8 index
+MCP/PIP/DIP/tip, 9-12 middle, 13-16 ring, 17-20 little) are the rig's joints projected as the
+hand was drawn; a keypoint is visible when it is inside the frame and no other part of the hand
+was drawn over it (:func:`keypoint_visibility`).
+
 Label image values: 0 background, 1 hand, 2 arm skin, 3 face and neck skin, 4 other skin (a
 second person), 5 clothing, hair and objects.
 """
@@ -20,8 +25,8 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from handsim.render.arm import KEYPOINT_PARTS, LayerTruth
 from handsim.render.labels import FACE_SKIN, HAND
-from handsim.render.renderer import LayerTruth
 
 #: The hand counts as over the face when at least this fraction of its visible pixels cover
 #: face or neck skin.
@@ -105,3 +110,29 @@ def in_hull(hull: np.ndarray | None, point: np.ndarray) -> bool:
         return False
     x, y = np.floor(np.asarray(point, float))
     return cv2.pointPolygonTest(hull, (float(x), float(y)), False) >= 0
+
+
+def keypoint_visibility(layer: LayerTruth, frame_shape: tuple[int, int]) -> np.ndarray:
+    """(21,) bool: each keypoint lies inside the frame and on one of its own parts, not under
+    another part of the hand drawn over it (the thumb across a fist, a finger over the palm).
+
+    A keypoint on the very edge of its part (no hand part at its pixel, as a joint's centre on a
+    polygon edge can fall) counts as visible when one of the 8 pixels around it is its own.
+    """
+    H, W = frame_shape
+    h, w = layer.parts.shape
+    xy = np.floor(layer.keypoints).astype(np.int64)
+    local = xy - np.array(layer.origin)
+    ok = ((xy >= 0) & (xy < (W, H))).all(1) & ((local >= 0) & (local < (w, h))).all(1)
+    here = np.zeros(len(xy), np.uint8)
+    here[ok] = layer.parts[local[ok, 1], local[ok, 0]]
+    out = ok & (OWNERS == here[:, None]).any(1)
+    for i in np.flatnonzero(ok & (here == 0)):  # rare: on the edge of its part
+        lx, ly = local[i]
+        around = layer.parts[max(ly - 1, 0):ly + 2, max(lx - 1, 0):lx + 2]
+        out[i] = bool(np.isin(around, OWNERS[i]).any())
+    return out
+
+
+#: KEYPOINT_PARTS as a (21, 2) array, padded with a part id no pixel has.
+OWNERS = np.array([(*parts, 255)[:2] for parts in KEYPOINT_PARTS], np.uint8)
