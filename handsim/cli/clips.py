@@ -43,6 +43,62 @@ def list_scenarios(ns: argparse.Namespace) -> int:
     return 0
 
 
+def fidelity(ns: argparse.Namespace) -> int:
+    import json
+
+    from handsim.errors import HandsimError
+    from handsim.eval import fidelity as fd
+    from handsim.eval.bench import load_suite
+    from tracker.live.sources import SourceError
+
+    real_dir = Path(ns.real)
+    if not real_dir.is_dir():
+        raise HandsimError(f"--real {real_dir} is not a folder; give a folder of real clips with "
+                           "their truth beside them")
+    clips = fd.real_clips(real_dir)
+    if not clips:
+        raise HandsimError(f"--real {real_dir} holds no clip with its truth (NAME.truth.csv "
+                           "beside a video, or truth.csv / groundtruth_rect.txt in a frame folder)")
+    out = ns.out and outputs.output_folder("--out", ns.out)
+    if out:
+        outputs.check_distinct({"--real": real_dir}, {"--out": out})
+    _, scenarios = load_suite(ns.suite)
+    sim: dict[str, list[float]] = {}
+    with a.progress(sum(s.frames for s in scenarios), f"fidelity {ns.suite}") as bar:
+        for sc in scenarios:
+            for name, values in fd.measure(_counted(fd.sim_stream(sc), bar)).items():
+                sim.setdefault(name, []).extend(values)
+    real = []
+    try:
+        for source, truth in clips:
+            real.append(fd.measure(fd.real_stream(source, truth)))
+    except SourceError as exc:
+        raise HandsimError(str(exc)) from None
+    stats = fd.compare(sim, real)
+    if ns.json:
+        print(json.dumps({"stats": {k: {f: v[f] for f in ("sim", "real", "ratio", "inside")}
+                                    for k, v in stats.items()}}))
+    else:
+        print(f"suite {ns.suite} against {len(real)} real clips in {real_dir}:\n")
+        print(fd.table(stats))
+    if out:
+        out.mkdir(parents=True, exist_ok=True)
+        with outputs.atomic(out / "fidelity.json") as tmp:
+            tmp.write_text(json.dumps({"suite": ns.suite, "real": [c for c, _ in clips],
+                                       "stats": stats}, indent=1))
+        with outputs.atomic(out / "fidelity.png") as tmp:
+            fd.plot(sim, real, stats, tmp)
+        if not ns.json:
+            print(f"\nwrote {out / 'fidelity.json'}, {out / 'fidelity.png'}")
+    return 0
+
+
+def _counted(stream, bar):
+    for item in stream:
+        bar.update(1)
+        yield item
+
+
 def add_parsers(sub) -> None:
     r = sub.add_parser("render", help="render a scenario to a video with ground truth")
     r.add_argument("scenario", help="a shipped name (quick/001, table1/011-3) or a .toml path")
@@ -56,6 +112,13 @@ def add_parsers(sub) -> None:
     r.add_argument("--keypoints", default=None, help="also write the 21 hand keypoints per "
                    "frame (.csv: frame,x0,y0,v0,...,x20,y20,v20)")
     r.set_defaults(func=render)
+    f = sub.add_parser("fidelity", help="the sim-to-real gap: the same statistics on a "
+                       "simulated suite and on real clips")
+    f.add_argument("--suite", default="quick", help="quick, table1, extra, or a folder of .toml")
+    f.add_argument("--real", required=True, help="a folder of real clips, each with its truth")
+    f.add_argument("--json", action="store_true", help="print one JSON object")
+    f.add_argument("--out", default=None, help="also write fidelity.json and fidelity.png here")
+    f.set_defaults(func=fidelity)
     ls = sub.add_parser("list", help="list the shipped scenarios")
     ls.add_argument("--suite", choices=("quick", "table1", "extra"), default=None)
     ls.set_defaults(func=list_scenarios)

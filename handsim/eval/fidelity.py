@@ -1,0 +1,362 @@
+"""The sim-to-real gap: the same statistics measured on simulated clips and on real ones.
+
+A clip is a stream of (RGB frame, hand box, face box) with the hand box from the truth (the
+simulator's, or a real clip's annotation) and the face box from the simulator's label image or,
+on real clips, scikit-image's LBP frontal-face cascade. Every frame is first fitted to
+MEASURE_WIDTH px wide, so densities compare across cameras. Per frame (where the truth sees
+the hand):
+
+- ``speed_hw``: hand centroid motion over the last frame, in hand widths (box width);
+- ``blur_px``: the motion blur along the motion, estimated from the hand's texture: a box blur
+  of length L over a texture with one-pixel correlation divides the gradient's std along the
+  motion by about sqrt(1 + L) against the one across it, so L = (across / along)^2 - 1
+  (frames moving at least BLUR_MIN_SPEED px). It grows with the smear but reads long smears
+  short on smooth texture (box blurs of 5, 9, 15 px on sigma-1 noise read 1.9, 4.9, 9.4): a
+  scale to compare simulated and real clips by, not a length to quote;
+- ``hand_r``, ``hand_g``, ``hand_r_spread``, ``face_r``, ``face_g``, ``face_r_spread``: the
+  chromaticity (mean and spread of r) in the inner half of each box;
+- ``corners_hand``, ``corners_face``, ``corners_background``: ``goodFeaturesToTrack`` corners
+  (quality 0.01, 3 px apart) per 1000 px in each region;
+- ``survival_<k>_<bin>``: the share of LK features seeded in the hand box (every
+  SEED_EVERY frames) still tracked and inside the true box k = 1, 5, 10 frames later, by the
+  hand's mean speed over those frames (bins SPEED_BINS, in hand widths per frame).
+
+A clip's value of a statistic is the median of its samples (``speed_hw_p95``: the 95th
+percentile); the real value is that of all real samples pooled. The real range is the span
+of the real clips' values, each widened by two of its bootstrap standard errors; "inside" means
+the simulator's value lies in it.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Iterable, Iterator, Mapping
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+MEASURE_WIDTH = 640  # [px] every frame is fitted to this width before measuring
+BLUR_MIN_SPEED = 2.0  # [px/frame] frames slower than this give no blur sample
+CORNER_QUALITY, CORNER_DISTANCE = 0.01, 3
+SEED_EVERY, HORIZONS, SEED_CORNERS = 5, (1, 5, 10), 50
+LK = {"winSize": (21, 21), "maxLevel": 3,
+      "criteria": (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 20, 0.03)}
+SPEED_BINS = (("slow", 0.0, 0.05), ("medium", 0.05, 0.15), ("fast", 0.15, np.inf))
+BOOTSTRAP, RNG_SEED = 200, 7
+
+
+def _inner(box, shape) -> tuple[int, int, int, int] | None:
+    """The inner half (by side) of box (x, y, w, h), clipped to the frame, as slice bounds."""
+    if box is None or not np.all(np.isfinite(box)) or box[2] < 4 or box[3] < 4:
+        return None
+    x, y, w, h = box
+    x0, y0 = int(max(x + w / 4, 0)), int(max(y + h / 4, 0))
+    x1, y1 = int(min(x + 3 * w / 4, shape[1])), int(min(y + 3 * h / 4, shape[0]))
+    return (x0, y0, x1, y1) if x1 - x0 >= 2 and y1 - y0 >= 2 else None
+
+
+def _clip_box(box, shape) -> tuple[int, int, int, int] | None:
+    if box is None or not np.all(np.isfinite(box)) or box[2] < 4 or box[3] < 4:
+        return None
+    x, y, w, h = box
+    x0, y0 = int(max(np.floor(x), 0)), int(max(np.floor(y), 0))
+    x1, y1 = int(min(np.ceil(x + w), shape[1])), int(min(np.ceil(y + h), shape[0]))
+    return (x0, y0, x1, y1) if x1 - x0 >= 4 and y1 - y0 >= 4 else None
+
+
+def chroma(rgb: np.ndarray) -> tuple[float, float, float]:
+    """Mean r, mean g and the std of r of an (h, w, 3) RGB crop."""
+    px = rgb.reshape(-1, 3).astype(np.float64)
+    s = np.maximum(px.sum(1), 1.0)
+    r, g = px[:, 0] / s, px[:, 1] / s
+    return float(r.mean()), float(g.mean()), float(r.std())
+
+
+def blur_length(gray: np.ndarray, direction: np.ndarray) -> float:
+    """Blur length [px] along unit ``direction`` from the gradient std along and across it."""
+    g = gray.astype(np.float32)
+    gx = cv2.Sobel(g, cv2.CV_32F, 1, 0, ksize=3)
+    gy = cv2.Sobel(g, cv2.CV_32F, 0, 1, ksize=3)
+    dx, dy = direction
+    along = float(np.std(gx * dx + gy * dy))
+    across = float(np.std(-gx * dy + gy * dx))
+    return max((across / max(along, 1e-6)) ** 2 - 1.0, 0.0)
+
+
+def fit_width(frame: np.ndarray, *boxes):
+    """The frame at MEASURE_WIDTH px wide, and the boxes scaled with it."""
+    s = MEASURE_WIDTH / frame.shape[1]
+    if s == 1:
+        return frame, boxes
+    out = cv2.resize(frame, (MEASURE_WIDTH, int(round(frame.shape[0] * s))),
+                     interpolation=cv2.INTER_AREA)
+    return out, tuple(None if b is None else np.asarray(b, float) * s for b in boxes)
+
+
+class ClipMeter:
+    """Collects the per-frame samples of one clip; feed frames in order with :meth:`add`."""
+
+    def __init__(self) -> None:
+        self.samples: dict[str, list[float]] = {}
+        self.prev_centre: np.ndarray | None = None
+        self.window: deque = deque(maxlen=max(HORIZONS) + 1)
+        self.k = 0
+
+    def _put(self, name: str, value: float) -> None:
+        if np.isfinite(value):
+            self.samples.setdefault(name, []).append(float(value))
+
+    def add(self, frame: np.ndarray, hand_box, face_box) -> None:
+        frame, (hand_box, face_box) = fit_width(frame, hand_box, face_box)
+        gray = cv2.cvtColor(frame, cv2.COLOR_RGB2GRAY)
+        hb = _clip_box(hand_box, frame.shape)
+        centre = None if hb is None else np.array([hand_box[0] + hand_box[2] / 2,
+                                                   hand_box[1] + hand_box[3] / 2])
+        if hb is not None:
+            self._hand(frame, gray, hand_box, centre)
+        self.prev_centre = centre
+        fb = _inner(face_box, frame.shape)
+        if fb is not None:
+            r, g, spread = chroma(frame[fb[1]:fb[3], fb[0]:fb[2]])
+            self._put("face_r", r)
+            self._put("face_g", g)
+            self._put("face_r_spread", spread)
+        self._corners(gray, hb, _clip_box(face_box, frame.shape))
+        self.window.append((gray, hb, None if hand_box is None else hand_box[2]))
+        self._survival()
+        self.k += 1
+
+    def _hand(self, frame, gray, hand_box, centre) -> None:
+        inner = _inner(hand_box, frame.shape)
+        if inner is not None:
+            r, g, spread = chroma(frame[inner[1]:inner[3], inner[0]:inner[2]])
+            self._put("hand_r", r)
+            self._put("hand_g", g)
+            self._put("hand_r_spread", spread)
+        if self.prev_centre is None:
+            return
+        motion = centre - self.prev_centre
+        speed = float(np.hypot(*motion))
+        self._put("speed_hw", speed / hand_box[2])
+        if speed >= BLUR_MIN_SPEED and inner is not None:
+            crop = gray[inner[1]:inner[3], inner[0]:inner[2]]
+            self._put("blur_px", blur_length(crop, motion / speed))
+
+    def _corners(self, gray, hb, fb) -> None:
+        found = cv2.goodFeaturesToTrack(gray, 5000, CORNER_QUALITY, CORNER_DISTANCE)
+        pts = np.zeros((0, 2)) if found is None else found.reshape(-1, 2)
+        taken = np.zeros(gray.shape, bool)
+        for name, b in (("corners_hand", hb), ("corners_face", fb)):
+            if b is None:
+                continue
+            x0, y0, x1, y1 = b
+            inside = (pts[:, 0] >= x0) & (pts[:, 0] < x1) & (pts[:, 1] >= y0) & (pts[:, 1] < y1)
+            self._put(name, 1000 * inside.sum() / ((x1 - x0) * (y1 - y0)))
+            taken[y0:y1, x0:x1] = True
+        free = (~taken).sum()
+        if free:
+            xi, yi = pts[:, 0].astype(int), pts[:, 1].astype(int)
+            self._put("corners_background", 1000 * (~taken[yi, xi]).sum() / free)
+
+    def _survival(self) -> None:
+        """Features seeded SEED_EVERY frames apart, followed to each horizon once it is here."""
+        n = len(self.window)
+        start = self.k - (n - 1)
+        if n < max(HORIZONS) + 1 or start % SEED_EVERY:
+            return
+        gray0, hb0, w0 = self.window[0]
+        if hb0 is None:
+            return
+        x0, y0, x1, y1 = hb0
+        found = cv2.goodFeaturesToTrack(gray0[y0:y1, x0:x1], SEED_CORNERS, CORNER_QUALITY,
+                                        CORNER_DISTANCE)
+        if found is None:
+            return
+        pts = (found.reshape(-1, 2) + (x0, y0)).astype(np.float32)
+        alive = np.ones(len(pts), bool)
+        centres = [np.array([(x0 + x1) / 2, (y0 + y1) / 2])]
+        for step in range(1, max(HORIZONS) + 1):
+            gray, hb, _ = self.window[step]
+            nxt, status, _ = cv2.calcOpticalFlowPyrLK(self.window[step - 1][0], gray,
+                                                      pts.reshape(-1, 1, 2), None, **LK)
+            pts, alive = nxt.reshape(-1, 2), alive & (status.reshape(-1) == 1)
+            if hb is None:
+                return  # the truth lost the hand: this window cannot be judged
+            centres.append(np.array([(hb[0] + hb[2]) / 2, (hb[1] + hb[3]) / 2]))
+            if step in HORIZONS:
+                inside = ((pts[:, 0] >= hb[0]) & (pts[:, 0] < hb[2]) & (pts[:, 1] >= hb[1])
+                          & (pts[:, 1] < hb[3]))
+                speed = np.mean(np.hypot(*np.diff(np.array(centres), axis=0).T)) / w0
+                for name, lo, hi in SPEED_BINS:
+                    if lo <= speed < hi:
+                        self._put(f"survival_{step}_{name}", float((alive & inside).mean()))
+
+
+def summarise(samples: Mapping[str, list[float]]) -> dict[str, float]:
+    """A clip's (or a pool's) value of each statistic."""
+    out = {}
+    for name, values in samples.items():
+        v = np.asarray(values, float)
+        out[name] = float(np.median(v))
+        if name == "speed_hw":
+            out["speed_hw_p95"] = float(np.percentile(v, 95))
+    return out
+
+
+def _spread(values: list[float], p95: bool) -> float:
+    """A bootstrap standard error of a clip's median (or 95th percentile)."""
+    v = np.asarray(values, float)
+    if len(v) < 2:
+        return 0.0
+    idx = np.random.default_rng(RNG_SEED).integers(0, len(v), (BOOTSTRAP, len(v)))
+    stat = np.percentile(v[idx], 95, axis=1) if p95 else np.median(v[idx], axis=1)
+    return float(np.std(stat))
+
+
+def compare(sim: Mapping[str, list[float]], real_clips: list[Mapping[str, list[float]]]
+            ) -> dict[str, dict]:
+    """{statistic: {"sim", "real", "ratio", "inside", "low", "high"}} for every statistic both
+    sides measured."""
+    pooled: dict[str, list[float]] = {}
+    for clip in real_clips:
+        for k, v in clip.items():
+            pooled.setdefault(k, []).extend(v)
+    s, r = summarise(sim), summarise(pooled)
+    out = {}
+    for name in sorted(set(s) & set(r)):
+        base = "speed_hw" if name == "speed_hw_p95" else name
+        lows, highs = [], []
+        for clip in real_clips:
+            if base in clip and clip[base]:
+                value = summarise({base: clip[base]})[name]
+                e = 2 * _spread(clip[base], name == "speed_hw_p95")
+                lows.append(value - e)
+                highs.append(value + e)
+        lo, hi = min(lows), max(highs)
+        out[name] = {"sim": round(s[name], 4), "real": round(r[name], 4),
+                     "ratio": round(s[name] / r[name], 3) if r[name] else None,
+                     "inside": bool(lo <= s[name] <= hi), "low": round(lo, 4),
+                     "high": round(hi, 4)}
+    return out
+
+
+def measure(stream: Iterable[tuple[np.ndarray, object, object]]) -> dict[str, list[float]]:
+    """The samples of one clip given as (frame, hand box, face box) in order."""
+    meter = ClipMeter()
+    for frame, hand, face in stream:
+        meter.add(frame, hand, face)
+    return meter.samples
+
+
+def table(stats: Mapping[str, Mapping]) -> str:
+    lines = ["| statistic | sim | real | ratio | real range | inside |",
+             "|---|---:|---:|---:|---|---|"]
+    for name, v in stats.items():
+        ratio = "-" if v["ratio"] is None else f"{v['ratio']:.2f}"
+        lines.append(f"| {name} | {v['sim']:.4g} | {v['real']:.4g} | {ratio} | "
+                     f"{v['low']:.4g} - {v['high']:.4g} | {'yes' if v['inside'] else 'NO'} |")
+    n = sum(v["inside"] for v in stats.values())
+    lines.append(f"\n{n} of {len(stats)} statistics inside the real range")
+    return "\n".join(lines)
+
+
+def plot(sim: Mapping[str, list[float]], real: list[Mapping[str, list[float]]], stats, path
+         ) -> None:
+    """Box plots of each statistic's samples, simulated beside real."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = [n for n in stats if n != "speed_hw_p95"]
+    cols = 4
+    rows = int(np.ceil(len(names) / cols))
+    fig, axs = plt.subplots(rows, cols, figsize=(3.2 * cols, 2.6 * rows), dpi=100,
+                            squeeze=False)
+    for ax, name in zip(axs.flat, names, strict=False):
+        real_v = [x for clip in real for x in clip.get(name, [])]
+        ax.boxplot([sim.get(name, []), real_v], showfliers=False)
+        ax.set_xticks([1, 2], ["sim", "real"])
+        mark = "" if stats[name]["inside"] else "  (outside)"
+        ax.set_title(name + mark, fontsize=9, color="black" if not mark else "firebrick")
+    for ax in list(axs.flat)[len(names):]:
+        ax.axis("off")
+    fig.suptitle("Simulated against real clips (boxes: quartiles, whiskers: 1.5 IQR)")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+class FaceFinder:
+    """Face boxes from scikit-image's LBP frontal-face cascade, searched on every ``every``-th
+    frame (0.04 s each) and held between them; the largest face wins."""
+
+    def __init__(self, every: int = 10) -> None:
+        from skimage import data
+        from skimage.feature import Cascade
+
+        self.cascade = Cascade(data.lbp_frontal_face_cascade_filename())
+        self.every, self.k, self.found = every, 0, None
+
+    def __call__(self, frame: np.ndarray) -> np.ndarray | None:
+        if self.k % self.every == 0:
+            small, _ = fit_width(frame)
+            s = frame.shape[1] / small.shape[1]
+            hits = self.cascade.detect_multi_scale(small, scale_factor=1.2, step_ratio=1,
+                                                   min_size=(40, 40), max_size=(400, 400))
+            if hits:
+                h = max(hits, key=lambda d: d["width"] * d["height"])
+                self.found = np.array([h["c"], h["r"], h["width"], h["height"]], float) * s
+        self.k += 1
+        return self.found
+
+
+def sim_stream(scenario) -> Iterator[tuple[np.ndarray, object, object]]:
+    """(frame, hand box, face box) of a simulated clip, both boxes from the ground truth."""
+    from handsim.env import HandTrackingEnv
+    from handsim.render.labels import FACE_SKIN
+
+    env = HandTrackingEnv(scenario)
+    obs, info = env.reset(seed=env.scenario.seed)
+    for k in range(env.scenario.frames):
+        if k:
+            c = info["hand_centroid"]
+            action = c if np.all(np.isfinite(c)) else np.array([320.0, 240.0])
+            obs, _, _, _, info = env.step(np.asarray(action, np.float32))
+        face = cv2.boundingRect((env.unwrapped.ground_truth()[1] == FACE_SKIN).astype(np.uint8))
+        hand = np.asarray(info["hand_bbox"], float) if info["hand_visible_fraction"] > 0 else None
+        yield obs, hand, (np.asarray(face, float) if face[2] else None)
+
+
+def real_stream(source: str, truth_path: Path) -> Iterator[tuple[np.ndarray, object, object]]:
+    """(frame, hand box, face box) of a real clip: the box from its truth, the face found."""
+    from handsim.eval.truthfile import read_truth
+    from tracker.live.sources import open_source
+
+    truth = read_truth(truth_path)
+    faces = FaceFinder()
+    src = open_source(source)
+    try:
+        for k, frame in enumerate(src.frames()):
+            box = truth.box[k] if k < len(truth) and truth.visible[k] > 0 else None
+            yield frame, box, faces(frame)
+    finally:
+        src.close()
+
+
+def real_clips(folder: Path) -> list[tuple[str, Path]]:
+    """(source, truth file) of every real clip in ``folder``: a video with NAME.truth.csv
+    beside it, or a frame folder with truth.csv or groundtruth_rect.txt inside."""
+    out = []
+    for p in sorted(folder.iterdir()):
+        if p.is_dir():
+            for name in ("truth.csv", "groundtruth_rect.txt"):
+                if (p / name).is_file():
+                    out.append((str(p), p / name))
+                    break
+        elif p.suffix.lower() in (".mp4", ".mov", ".avi", ".mkv", ".webm", ".m4v"):
+            truth = p.with_name(p.stem + ".truth.csv")
+            if truth.is_file():
+                out.append((str(p), truth))
+    return out
