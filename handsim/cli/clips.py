@@ -48,6 +48,7 @@ def fidelity(ns: argparse.Namespace) -> int:
 
     from handsim.errors import HandsimError
     from handsim.eval import fidelity as fd
+    from handsim.eval import fidelity_clips as fc
     from handsim.eval.bench import load_suite
     from tracker.live.sources import SourceError
 
@@ -55,7 +56,7 @@ def fidelity(ns: argparse.Namespace) -> int:
     if not real_dir.is_dir():
         raise HandsimError(f"--real {real_dir} is not a folder; give a folder of real clips with "
                            "their truth beside them")
-    clips = fd.real_clips(real_dir)
+    clips = fc.real_clips(real_dir)
     if not clips:
         raise HandsimError(f"--real {real_dir} holds no clip with its truth (NAME.truth.csv "
                            "beside a video, or truth.csv / groundtruth_rect.txt in a frame folder)")
@@ -66,12 +67,12 @@ def fidelity(ns: argparse.Namespace) -> int:
     sim: dict[str, list[float]] = {}
     with a.progress(sum(s.frames for s in scenarios), f"fidelity {ns.suite}") as bar:
         for sc in scenarios:
-            for name, values in fd.measure(_counted(fd.sim_stream(sc), bar)).items():
+            for name, values in fd.measure(_counted(fc.sim_stream(sc), bar)).items():
                 sim.setdefault(name, []).extend(values)
     real = []
     try:
         for source, truth in clips:
-            real.append(fd.measure(fd.real_stream(source, truth)))
+            real.append(fd.measure(fc.real_stream(source, truth)))
     except SourceError as exc:
         raise HandsimError(str(exc)) from None
     stats = fd.compare(sim, real)

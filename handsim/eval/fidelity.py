@@ -30,8 +30,7 @@ the simulator's value lies in it.
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Iterable, Iterator, Mapping
-from pathlib import Path
+from collections.abc import Iterable, Mapping
 
 import cv2
 import numpy as np
@@ -116,24 +115,22 @@ class ClipMeter:
         if hb is not None:
             self._hand(frame, gray, hand_box, centre)
         self.prev_centre = centre
-        fb = _inner(face_box, frame.shape)
-        if fb is not None:
-            r, g, spread = chroma(frame[fb[1]:fb[3], fb[0]:fb[2]])
-            self._put("face_r", r)
-            self._put("face_g", g)
-            self._put("face_r_spread", spread)
+        self._chroma("face", frame, _inner(face_box, frame.shape))
         self._corners(gray, hb, _clip_box(face_box, frame.shape))
         self.window.append((gray, hb, None if hand_box is None else hand_box[2]))
         self._survival()
         self.k += 1
 
+    def _chroma(self, region: str, frame: np.ndarray, box) -> None:
+        if box is not None:
+            r, g, spread = chroma(frame[box[1]:box[3], box[0]:box[2]])
+            self._put(f"{region}_r", r)
+            self._put(f"{region}_g", g)
+            self._put(f"{region}_r_spread", spread)
+
     def _hand(self, frame, gray, hand_box, centre) -> None:
         inner = _inner(hand_box, frame.shape)
-        if inner is not None:
-            r, g, spread = chroma(frame[inner[1]:inner[3], inner[0]:inner[2]])
-            self._put("hand_r", r)
-            self._put("hand_g", g)
-            self._put("hand_r_spread", spread)
+        self._chroma("hand", frame, inner)
         if self.prev_centre is None:
             return
         motion = centre - self.prev_centre
@@ -286,77 +283,3 @@ def plot(sim: Mapping[str, list[float]], real: list[Mapping[str, list[float]]], 
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
-
-
-class FaceFinder:
-    """Face boxes from scikit-image's LBP frontal-face cascade, searched on every ``every``-th
-    frame (0.04 s each) and held between them; the largest face wins."""
-
-    def __init__(self, every: int = 10) -> None:
-        from skimage import data
-        from skimage.feature import Cascade
-
-        self.cascade = Cascade(data.lbp_frontal_face_cascade_filename())
-        self.every, self.k, self.found = every, 0, None
-
-    def __call__(self, frame: np.ndarray) -> np.ndarray | None:
-        if self.k % self.every == 0:
-            small, _ = fit_width(frame)
-            s = frame.shape[1] / small.shape[1]
-            hits = self.cascade.detect_multi_scale(small, scale_factor=1.2, step_ratio=1,
-                                                   min_size=(40, 40), max_size=(400, 400))
-            if hits:
-                h = max(hits, key=lambda d: d["width"] * d["height"])
-                self.found = np.array([h["c"], h["r"], h["width"], h["height"]], float) * s
-        self.k += 1
-        return self.found
-
-
-def sim_stream(scenario) -> Iterator[tuple[np.ndarray, object, object]]:
-    """(frame, hand box, face box) of a simulated clip, both boxes from the ground truth."""
-    from handsim.env import HandTrackingEnv
-    from handsim.render.labels import FACE_SKIN
-
-    env = HandTrackingEnv(scenario)
-    obs, info = env.reset(seed=env.scenario.seed)
-    for k in range(env.scenario.frames):
-        if k:
-            c = info["hand_centroid"]
-            action = c if np.all(np.isfinite(c)) else np.array([320.0, 240.0])
-            obs, _, _, _, info = env.step(np.asarray(action, np.float32))
-        face = cv2.boundingRect((env.unwrapped.ground_truth()[1] == FACE_SKIN).astype(np.uint8))
-        hand = np.asarray(info["hand_bbox"], float) if info["hand_visible_fraction"] > 0 else None
-        yield obs, hand, (np.asarray(face, float) if face[2] else None)
-
-
-def real_stream(source: str, truth_path: Path) -> Iterator[tuple[np.ndarray, object, object]]:
-    """(frame, hand box, face box) of a real clip: the box from its truth, the face found."""
-    from handsim.eval.truthfile import read_truth
-    from tracker.live.sources import open_source
-
-    truth = read_truth(truth_path)
-    faces = FaceFinder()
-    src = open_source(source)
-    try:
-        for k, frame in enumerate(src.frames()):
-            box = truth.box[k] if k < len(truth) and truth.visible[k] > 0 else None
-            yield frame, box, faces(frame)
-    finally:
-        src.close()
-
-
-def real_clips(folder: Path) -> list[tuple[str, Path]]:
-    """(source, truth file) of every real clip in ``folder``: a video with NAME.truth.csv
-    beside it, or a frame folder with truth.csv or groundtruth_rect.txt inside."""
-    out = []
-    for p in sorted(folder.iterdir()):
-        if p.is_dir():
-            for name in ("truth.csv", "groundtruth_rect.txt"):
-                if (p / name).is_file():
-                    out.append((str(p), p / name))
-                    break
-        elif p.suffix.lower() in (".mp4", ".mov", ".avi", ".mkv", ".webm", ".m4v"):
-            truth = p.with_name(p.stem + ".truth.csv")
-            if truth.is_file():
-                out.append((str(p), truth))
-    return out

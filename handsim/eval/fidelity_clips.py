@@ -1,0 +1,87 @@
+"""Where ``handtrack fidelity``'s clips come from: simulated scenarios and real clips on disk,
+each as a stream of (RGB frame, hand box, face box) for :class:`~handsim.eval.fidelity.ClipMeter`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from handsim.eval.fidelity import fit_width
+
+
+class FaceFinder:
+    """Face boxes from scikit-image's LBP frontal-face cascade, searched on every ``every``-th
+    frame (0.04 s each) and held between them; the largest face wins."""
+
+    def __init__(self, every: int = 10) -> None:
+        from skimage import data
+        from skimage.feature import Cascade
+
+        self.cascade = Cascade(data.lbp_frontal_face_cascade_filename())
+        self.every, self.k, self.found = every, 0, None
+
+    def __call__(self, frame: np.ndarray) -> np.ndarray | None:
+        if self.k % self.every == 0:
+            small, _ = fit_width(frame)
+            s = frame.shape[1] / small.shape[1]
+            hits = self.cascade.detect_multi_scale(small, scale_factor=1.2, step_ratio=1,
+                                                   min_size=(40, 40), max_size=(400, 400))
+            if hits:
+                h = max(hits, key=lambda d: d["width"] * d["height"])
+                self.found = np.array([h["c"], h["r"], h["width"], h["height"]], float) * s
+        self.k += 1
+        return self.found
+
+
+def sim_stream(scenario) -> Iterator[tuple[np.ndarray, object, object]]:
+    """(frame, hand box, face box) of a simulated clip, both boxes from the ground truth."""
+    from handsim.env import HandTrackingEnv
+    from handsim.render.labels import FACE_SKIN
+
+    env = HandTrackingEnv(scenario)
+    obs, info = env.reset(seed=env.scenario.seed)
+    for k in range(env.scenario.frames):
+        if k:
+            c = info["hand_centroid"]
+            action = c if np.all(np.isfinite(c)) else np.array([320.0, 240.0])
+            obs, _, _, _, info = env.step(np.asarray(action, np.float32))
+        face = cv2.boundingRect((env.unwrapped.ground_truth()[1] == FACE_SKIN).astype(np.uint8))
+        hand = np.asarray(info["hand_bbox"], float) if info["hand_visible_fraction"] > 0 else None
+        yield obs, hand, (np.asarray(face, float) if face[2] else None)
+
+
+def real_stream(source: str, truth_path: Path) -> Iterator[tuple[np.ndarray, object, object]]:
+    """(frame, hand box, face box) of a real clip: the box from its truth, the face found."""
+    from handsim.eval.truthfile import read_truth
+    from tracker.live.sources import open_source
+
+    truth = read_truth(truth_path)
+    faces = FaceFinder()
+    src = open_source(source)
+    try:
+        for k, frame in enumerate(src.frames()):
+            box = truth.box[k] if k < len(truth) and truth.visible[k] > 0 else None
+            yield frame, box, faces(frame)
+    finally:
+        src.close()
+
+
+def real_clips(folder: Path) -> list[tuple[str, Path]]:
+    """(source, truth file) of every real clip in ``folder``: a video with NAME.truth.csv
+    beside it, or a frame folder with truth.csv or groundtruth_rect.txt inside."""
+    out = []
+    for p in sorted(folder.iterdir()):
+        if p.is_dir():
+            for name in ("truth.csv", "groundtruth_rect.txt"):
+                if (p / name).is_file():
+                    out.append((str(p), p / name))
+                    break
+        elif p.suffix.lower() in (".mp4", ".mov", ".avi", ".mkv", ".webm", ".m4v"):
+            truth = p.with_name(p.stem + ".truth.csv")
+            if truth.is_file():
+                out.append((str(p), truth))
+    return out
