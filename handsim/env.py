@@ -81,7 +81,11 @@ class HandTrackingEnv(gym.Env):
 
     ## Arguments
     - `scenario`: a shipped name (`quick/001`, `table1/011-3`, `extra/low_light`), a path to a
-      TOML file, or a :class:`handsim.world.scenario.Scenario`. Default `quick/001`.
+      TOML file, a :class:`handsim.world.scenario.Scenario`, or `"random"`: a fresh scenario
+      at every `reset(seed=...)`, every factor drawn from its documented range
+      (:func:`handsim.sample_scenario`); `reset(options={"factors": {"speed_mps": 1.5}})` fixes
+      some (an error on an env with a fixed scenario). Default `quick/001`.
+    - `reward`: `"mask"` (default) or `"hull"` (see Rewards).
     - `render_mode`: `None` or `"rgb_array"` (the frame with the ground truth and the last
       action drawn over it).
 
