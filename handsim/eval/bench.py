@@ -156,17 +156,18 @@ def bench(suite: str | Sequence[Scenario] = "quick",
                 todo.append((spec, seed, missing, params, criterion))
             elif progress:
                 progress(s.frames)
-    frames_of = {s.name: s.frames for s in scenarios}
+    frames_of = {_key(spec): s.frames for spec, s in zip(specs, scenarios, strict=True)}
     write_json(path, assemble(label, trackers, sequences, runs, params, criterion))
     # Longest first, so that the last job to finish is a short one.
-    todo.sort(key=lambda job: -frames_of[_name(job[0])])
+    todo.sort(key=lambda job: -frames_of[_key(job[0])])
     for job, new in executors.run(run_job, todo, executor, jobs, address):
         runs += new
         write_json(path, assemble(label, trackers, sequences, runs, params, criterion))
         if progress:
-            progress(frames_of[_name(job[0])])
+            progress(frames_of[_key(job[0])])
     return assemble(label, trackers, sequences, runs, params, criterion)
 
 
-def _name(spec) -> str:
-    return spec.name if isinstance(spec, Scenario) else load_scenario(spec).name
+def _key(spec) -> str:
+    """A job's scenario spec as a dictionary key (a name or path, or a scenario's name)."""
+    return spec.name if isinstance(spec, Scenario) else str(spec)
