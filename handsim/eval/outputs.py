@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import shutil
 import tempfile
 from collections.abc import Iterator, Mapping
 from pathlib import Path
@@ -106,10 +107,7 @@ def atomic(path: Path) -> Iterator[Path]:
             raise HandsimError(f"cannot write {path}: nothing was written")
         os.replace(tmp, path)
     finally:
-        if tmp.exists():
-            if tmp.is_dir():
-                for p in tmp.iterdir():
-                    p.unlink()
-                tmp.rmdir()
-            else:
-                tmp.unlink()
+        if tmp.is_dir():
+            shutil.rmtree(tmp)
+        elif tmp.exists():
+            tmp.unlink()
