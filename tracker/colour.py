@@ -19,8 +19,9 @@ import numpy as np
 
 #: HandVu: foreground where the prior is at least this.
 PRIOR_FOREGROUND = 0.7
-#: HandVu: adaptive resolution, bins per channel and the 5 % / 5-sample rules.
-MIN_BINS, MAX_BINS = 2, 64
+#: HandVu: adaptive resolution, bins per channel and the 5 % / 5-sample rules. Its loop starts
+#: at 2 and doubles before its first pass, so the coarsest cube has 4 bins a channel.
+MIN_BINS, MAX_BINS = 4, 64
 REFINE_FRACTION, MIN_CELL_SAMPLES = 0.05, 5
 #: Hue-saturation histogram (OpenCV's camshift sample): bins, and the pixels ignored because
 #: hue is meaningless there (low saturation or value).

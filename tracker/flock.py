@@ -57,6 +57,20 @@ def neighbourhood_medoids(D: np.ndarray, nb: np.ndarray) -> np.ndarray:
     return np.argmin(sums, axis=1)
 
 
+def reseed_lost(points: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    """HandVu's handling of features LK lost (``LKPyramids``): the survivors packed into the
+    first slots, the slots left over holding copies of the survivors in turn. The copies then
+    collide with their originals, and the collision rule moves them to random skin pixels
+    around the flock centre: every slot stays filled, a lost feature never stays where it was.
+    (N, 2) points and (N,) bool survival in, (N, 2) out; with no survivor, unchanged."""
+    ok = np.asarray(ok, bool)
+    alive = np.asarray(points)[ok]
+    if len(alive) == 0 or ok.all():
+        return np.asarray(points).copy()
+    fill = alive[np.arange(len(points) - len(alive)) % len(alive)]
+    return np.concatenate([alive, fill])
+
+
 def colliding(D: np.ndarray, xi_col: float) -> np.ndarray:
     """Indices to relocate: for every pair closer than xi_col, its second feature (eq. 8)."""
     close = np.triu(D < xi_col, k=1)
@@ -154,3 +168,13 @@ def move_range(track: np.ndarray) -> float:
     t = np.asarray(track, dtype=np.float64)
     mid = (len(t) - 1) // 2
     return float(np.hypot(*(t[mid] - t[0])) + np.hypot(*(t[-1] - t[mid])))
+
+
+def continuing_group(means: np.ndarray, origin: np.ndarray, velocity: np.ndarray,
+                     frames: int) -> int:
+    """Of two sub-flocks (their (2, 2) means), the one nearer where the output was heading:
+    ``origin`` + ``frames`` x ``velocity``, the output's last position and motion [px/frame]
+    before the split. Ties go to the first."""
+    predicted = np.asarray(origin, float) + frames * np.asarray(velocity, float)
+    d = np.hypot(*(np.asarray(means, float) - predicted).T)
+    return int(d[1] < d[0])

@@ -5,8 +5,11 @@ Start: 3 x 50 corners in the box, scored by colour probability times a location 
 refined. Each frame: pyramidal LK on every feature (lost when fewer than 15 survive); flock
 centre = trimmed medoid; collisions (< 3 px) relocated to random skin pixels in a box of the
 detection's size around the centre; features outside that box moved halfway to the centre in x
-and y until inside; the output is the plain mean of all features. The colour model is re-learnt
-at most every 3 s. HandVu's re-initialisation by its posture recogniser is not part of FoF.
+and y until inside; the output is the plain mean of all features. Features LK loses are
+re-seeded as HandVu's ``LKPyramids`` does (:func:`tracker.flock.reseed_lost`): the survivors are
+packed first, copies fill the rest, and the collision rule moves the copies to skin pixels.
+The colour model is learnt at the start only (``InitializeTracking``), its RGB cube from 4 bins
+a channel up. HandVu's re-initialisation by its posture recogniser is not part of FoF.
 """
 
 from __future__ import annotations
@@ -31,7 +34,8 @@ class FoFParams:
     lk_win: int = rng_field(5, 101, 23, "[px] LK window side (HandVu's 11 half-width)")
     lk_levels: int = rng_field(0, 6, 3, "LK pyramid levels")
     lk_max_error: float = rng_field(1.0, 255.0, 50.0, "cv2 mean abs. patch error limit")
-    relearn_s: float = rng_field(0.0, 1e6, 3.0, "[s] colour model re-learnt at most this often")
+    relearn_s: float = rng_field(0.0, 1e6, 0.0, "[s] re-learn the colour model this often while "
+                                 "tracking; 0: never (HandVu learns it at init only)")
     fps: float = rng_field(1.0, 1000.0, 30.0, "[Hz] frame rate, for relearn_s")
     seed: int = rng_field(0, 2**32 - 1, 0, "seed of the random relocations")
 
@@ -110,8 +114,10 @@ class FlockTracker(Tracker):
         return self._result(False)
 
     def _flock(self, points: np.ndarray, ok: np.ndarray, frame: np.ndarray) -> np.ndarray:
-        """HandVu's flocking: trimmed-medoid centre, collisions, box centring."""
+        """HandVu's flocking: lost features re-seeded, trimmed-medoid centre, collisions, box
+        centring."""
         w, h = self.size
+        points = flock.reseed_lost(points, ok)
         D = flock.distances(points)
         centre = points[flock.trimmed_medoid(D)].astype(np.float64)  # a copy, kept as it was
         pts = self._relocate_collisions(points.astype(np.float64), centre, frame, D)
@@ -129,7 +135,7 @@ class FlockTracker(Tracker):
 
     def _relearn(self, frame: np.ndarray) -> None:
         self.frames_since_learn += 1
-        if self.frames_since_learn < self.p.relearn_s * self.p.fps:
+        if self.p.relearn_s == 0 or self.frames_since_learn < self.p.relearn_s * self.p.fps:
             return
         H, W = frame.shape[:2]
         w, h = self.size

@@ -28,13 +28,19 @@ Choices where the paper is silent, each a parameter:
   stopped, or both moving alike), ``"wait"`` observes another xi_t frames (up to
   ``max_windows`` windows) before merging the smaller sub-flock into the larger; ``"larger"``
   merges at once.
-* While split, the output is the mean of the sub-flock that has moved more so far (ties: the
-  larger), and ``groups`` labels V_b 0 and V_a 1. Outside a split the output is the mean of all
-  features, as FoF's.
+* While split, the output is the mean of the sub-flock that has moved more so far; while their
+  move ranges still tie (the first frames of a split, both 0), the one that continues the
+  output's own motion from before the split (:func:`tracker.flock.continuing_group`), not the
+  larger, which puts the output on the face whenever most features were caught there.
+  ``groups`` labels V_b 0 and V_a 1. Outside a split the output is the mean of all features,
+  as FoF's.
+* Colour and lost features as HandVu, where the paper agrees: the colour model is learnt at
+  the start only; a feature LK loses is held where it was (eq. 7), not re-seeded as FoF's.
 """
 
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
@@ -81,7 +87,13 @@ class HTFOA(FlockTracker):
         self.xi_spl = p.spl_factor * (w + h)
         self.still_px = p.still_fraction * (w + h) / 2
         self.split = False
+        self.recent: deque = deque(maxlen=2)  # the last two outputs, for the split's choice
         return super()._init(frame, box)
+
+    def _result(self, lost: bool) -> TrackResult:
+        r = super()._result(lost)
+        self.recent.append(np.array(r.centroid, np.float64))
+        return r
 
     # -- one flock ---------------------------------------------------------------------------
     def _flock(self, points: np.ndarray, ok: np.ndarray, frame: np.ndarray) -> np.ndarray:
@@ -113,6 +125,8 @@ class HTFOA(FlockTracker):
 
     # -- two sub-flocks ------------------------------------------------------------------------
     def _start_split(self, a: np.ndarray, pts: np.ndarray) -> None:
+        self.split_from = self.recent[-1]
+        self.split_velocity = self.recent[-1] - self.recent[0]
         self.split = True
         self.groups = a.astype(np.int8)
         self.tracks: list[list[np.ndarray]] = [[], []]
@@ -164,7 +178,9 @@ class HTFOA(FlockTracker):
         ranges = self._ranges()
         if abs(ranges[0] - ranges[1]) >= self.still_px:
             return int(ranges[1] > ranges[0])
-        return int(np.count_nonzero(self.groups == 1) > np.count_nonzero(self.groups == 0))
+        means = np.array([self.points[self.groups == g].mean(axis=0) for g in (0, 1)])
+        return flock.continuing_group(means, self.split_from, self.split_velocity,
+                                      self.split_frames)
 
     def _centroid(self) -> np.ndarray:
         if self.split and all(self.tracks):

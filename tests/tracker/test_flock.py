@@ -126,3 +126,19 @@ def test_move_range_sums_two_halves_so_a_round_trip_is_not_still():
     assert flock.move_range(np.zeros((11, 2))) == 0.0
     straight = np.c_[np.arange(11) * 3.0, np.zeros(11)]
     assert flock.move_range(straight) == pytest.approx(30.0)
+
+
+def test_lost_features_are_packed_and_copied_for_the_collision_rule():
+    pts = np.array([[0, 0], [10, 0], [20, 0], [30, 0], [40, 0]], float)
+    ok = np.array([True, False, True, False, False])
+    out = flock.reseed_lost(pts, ok)
+    assert out.tolist() == [[0, 0], [20, 0], [0, 0], [20, 0], [0, 0]]
+    # every copy collides with an earlier feature, so the collision rule moves each of them
+    assert sorted(flock.colliding(flock.distances(out), 3.0)) == [2, 3, 4]
+    assert np.array_equal(flock.reseed_lost(pts, np.zeros(5, bool)), pts)
+
+
+def test_a_split_output_follows_the_motion_it_had():
+    means = np.array([[100.0, 100.0], [140.0, 100.0]])  # held on the face / moving on
+    assert flock.continuing_group(means, (120, 100), (5, 0), 3) == 1  # heading right
+    assert flock.continuing_group(means, (120, 100), (-5, 0), 3) == 0
