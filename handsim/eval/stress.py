@@ -42,7 +42,7 @@ def parse_factor(text: str) -> tuple[str, list[float]]:
             values = [float(v) for v in spec.split(",") if v.strip()]
     except ValueError:
         raise HandsimError(f"{where}: LOW:HIGH:COUNT needs two numbers and a whole count from 1 "
-                           f"to {MAX_POINTS}, or give a list of numbers separated by commas") from None
+                           f"to {MAX_POINTS}; or give numbers separated by commas") from None
     if not values or len(set(values)) != len(values):
         raise HandsimError(f"{where}: give each value once")
     for v in values:
