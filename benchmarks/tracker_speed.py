@@ -75,9 +75,12 @@ def main() -> None:
     p.add_argument("--json", action="store_true")
     p.add_argument("--scenario", default="quick/001")
     p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--trackers", default=",".join(tracker.PUBLISHED),
+                   help="comma-separated names (default: the published four; add opencv-mil, "
+                   "plugins or import paths to compare)")
     a = p.parse_args()
     frames, boxes = clip(a.scenario)
-    names = tracker.names()
+    names = [n.strip() for n in a.trackers.split(",") if n.strip()]
     runs = [run_lockstep(names, frames, boxes) for _ in range(a.repeats)]
     med = {n: statistics.median(r[n] for r in runs) for n in names}
     lk = statistics.median(r["lk_floor"] for r in runs)
