@@ -21,7 +21,6 @@ from handsim.world.scene import Scene
 
 DEFAULT_SCENARIO = "quick/001"
 RANDOM = "random"  # the scenario argument that draws a fresh scenario at each reset
-CRITERIA = ("mask", "hull")
 
 
 class HandTrackingEnv(gym.Env):
@@ -99,8 +98,8 @@ class HandTrackingEnv(gym.Env):
                  render_mode: str | None = None, reward: str = "mask") -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise HandsimError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
-        if reward not in CRITERIA:
-            raise HandsimError(f"reward must be one of {', '.join(CRITERIA)}, got {reward!r}")
+        if reward not in gt.CRITERIA:
+            raise HandsimError(f"reward must be one of {', '.join(gt.CRITERIA)}, got {reward!r}")
         self.reward = reward
         self.random = isinstance(scenario, str) and scenario == RANDOM
         self.scenario = sample_scenario(np.random.default_rng(0)) if self.random \
@@ -189,8 +188,8 @@ class HandTrackingEnv(gym.Env):
         """
         if self._scene is None:
             raise HandsimError("call reset() before hand_contains()")
-        if criterion not in CRITERIA:
-            raise HandsimError(f"criterion must be one of {', '.join(CRITERIA)}, got "
+        if criterion not in gt.CRITERIA:
+            raise HandsimError(f"criterion must be one of {', '.join(gt.CRITERIA)}, got "
                                f"{criterion!r}")
         pts = _real_array(points, "points")
         if pts.ndim != 2 or pts.shape[1] != 2:

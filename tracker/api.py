@@ -42,6 +42,8 @@ class TrackResult:
 #: Smallest frame side [px] every tracker handles: KLT's sub-pixel refinement needs at least
 #: twice its 5 px half-window plus 5 (cv2.cornerSubPix asserts otherwise).
 MIN_FRAME_PX = 16
+#: Smallest start box side [px]: fewer pixels hold no corners to track.
+MIN_BOX_PX = 4
 
 
 def check_frame(frame: object, shape: tuple[int, ...] | None = None) -> np.ndarray:
@@ -68,8 +70,9 @@ def check_box(box: object, shape: tuple[int, ...]) -> tuple[float, float, float,
     H, W = shape[:2]
     if not all(math.isfinite(v) for v in (x, y, w, h)):
         raise ValueError(f"box must be finite, got {box!r}")
-    if w < 4 or h < 4:
-        raise ValueError(f"box width and height must be >= 4 px, got w={w:g}, h={h:g}")
+    if w < MIN_BOX_PX or h < MIN_BOX_PX:
+        raise ValueError(f"box width and height must be >= {MIN_BOX_PX} px, got w={w:g}, "
+                         f"h={h:g}")
     if x < 0 or y < 0 or x + w > W or y + h > H:
         raise ValueError(f"box must lie inside the {W}x{H} frame (0 <= x, x + w <= {W}, "
                          f"0 <= y, y + h <= {H}), got {box!r}")

@@ -43,13 +43,19 @@ PUBLISHED = tuple(BUILTIN)
 def _plugins() -> dict[str, metadata.EntryPoint]:
     found = {}
     for ep in metadata.entry_points(group=ENTRY_POINT_GROUP):
-        if ep.name in BUILTIN or ep.name in opencv.ADAPTERS:
+        if is_builtin(ep.name):
             warnings.warn(f"the {ENTRY_POINT_GROUP} plugin {ep.name!r} ({ep.value}) has a "
                           "built-in tracker's name and is ignored; register it under another "
                           "name", stacklevel=3)
             continue
         found.setdefault(ep.name, ep)
     return found
+
+
+def is_builtin(name: str) -> bool:
+    """One of this package's trackers (the published four, OpenCV's adapters): a failure of
+    one is a bug here, not a user's tracker misbehaving."""
+    return name in BUILTIN or name in opencv.ADAPTERS
 
 
 def names() -> list[str]:

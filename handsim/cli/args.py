@@ -7,12 +7,12 @@ import json
 from collections.abc import Sequence
 
 from handsim.errors import HandsimError
+from handsim.world.scenario import MAX_SEED
 
 EXIT_USER_ERROR = 2
 EXIT_REGRESSION = 1  # bench --baseline found a tracker worse than its baseline
 EXIT_INTERRUPTED = 130  # as a shell reports a command ended by Ctrl-C
 EXIT_BROKEN_PIPE = 141  # as a shell reports a command ended by SIGPIPE (``| head``)
-MAX_SEED = 2**31 - 1  # numpy's legacy seed range, which a scenario's seed also keeps to
 
 
 class Parser(argparse.ArgumentParser):

@@ -18,10 +18,9 @@ from handsim.errors import HandsimError
 from handsim.eval import executors, paper, results, stats
 from handsim.eval.outputs import atomic
 from handsim.eval.results import RESULTS
-from handsim.eval.sequence import CRITERIA, DEFAULT_CRITERION, check_trackers, run_sequence
-from handsim.world.scenario import SUITES, Scenario, load_scenario, scenario_names
-
-MAX_SEED = 2**31 - 1
+from handsim.eval.sequence import DEFAULT_CRITERION, check_trackers, run_sequence
+from handsim.render.truth import CRITERIA
+from handsim.world.scenario import MAX_SEED, SUITES, Scenario, load_scenario, scenario_names
 
 
 def suite_scenarios(suite: str) -> list[str]:

@@ -18,9 +18,7 @@ from handsim.eval import score
 from handsim.eval.masks import load_masks
 from handsim.eval.sequence import failure, is_user
 from handsim.eval.truthfile import read_truth
-
-#: Smallest start box [px] a tracker is given (tracker.api refuses smaller ones).
-MIN_BOX_PX = 4
+from tracker.api import MIN_BOX_PX
 
 
 def score_clip(video: str, truth_path: Path, tracker_name: str = "htfoa",

@@ -16,10 +16,10 @@ import numpy as np
 
 from handsim.errors import HandsimError
 from handsim.eval import score
+from handsim.render.truth import CRITERIA
 
-#: The criteria every run is scored by (see :mod:`handsim.render.truth`); ``hull`` is what a
-#: person judging by eye counts as on the hand, and the bench's default.
-CRITERIA = ("hull", "mask")
+#: Every run is scored by both criteria (:data:`handsim.render.truth.CRITERIA`); ``hull``, what
+#: a person judging by eye counts as on the hand, is the bench's default.
 DEFAULT_CRITERION = "hull"
 
 
@@ -48,10 +48,9 @@ def check_trackers(names: Sequence[str], params: Mapping[str, dict] | None = Non
 
 def is_user(name: str) -> bool:
     """A tracker from outside this package: its failures are recorded, not raised."""
-    from tracker import opencv
-    from tracker.registry import BUILTIN
+    from tracker.registry import is_builtin
 
-    return name not in BUILTIN and name not in opencv.ADAPTERS
+    return not is_builtin(name)
 
 
 def failure(name: str, exc: BaseException) -> str:

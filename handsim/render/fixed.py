@@ -7,6 +7,6 @@ import numpy as np
 SHIFT = 4  # sub-pixel bits for cv2 drawing
 
 
-def fix(points: np.ndarray) -> np.ndarray:
+def fix(points) -> np.ndarray:
     """Float pixel coordinates to cv2's fixed point with ``SHIFT`` fractional bits."""
-    return np.round(np.asarray(points) * (1 << SHIFT)).astype(np.int32)
+    return np.round(np.asarray(points, np.float64) * (1 << SHIFT)).astype(np.int32)

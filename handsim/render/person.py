@@ -16,7 +16,7 @@ import cv2
 import numpy as np
 
 from handsim.render import skin, textures
-from handsim.render.fixed import SHIFT
+from handsim.render.fixed import SHIFT, fix
 from handsim.render.labels import ARM_SKIN, CLOTHING, FACE_SKIN
 from handsim.render.shading import apply_shading
 from handsim.world.body import NECK_HALF_M, SHOULDER_DROP_M, SHOULDER_HALF_M
@@ -43,13 +43,9 @@ class Sprite:
     origin: tuple[int, int]  # (x, y) px
 
 
-def _pts(points, shift: int = SHIFT) -> np.ndarray:
-    return np.round(np.asarray(points, np.float64) * (1 << shift)).astype(np.int32)
-
-
 def fill(canvas: np.ndarray, label: np.ndarray | None, points, colour, value: int) -> None:
     """Filled polygon, anti-aliased in colour, hard in the label image."""
-    p = _pts(points)
+    p = fix(points)
     cv2.fillPoly(canvas, [p], (*map(float, colour), 255.0), cv2.LINE_AA, SHIFT)
     if label is not None:
         cv2.fillPoly(label, [p], value, cv2.LINE_8, SHIFT)
@@ -63,7 +59,7 @@ def ellipse_points(cx, cy, ax, ay, angle=0.0, n=48, t0=0.0, t1=2 * math.pi) -> n
 
 
 def stroke(canvas, points, colour, thickness: float, closed=False) -> None:
-    cv2.polylines(canvas, [_pts(points)], closed, (*map(float, colour), 255.0),
+    cv2.polylines(canvas, [fix(points)], closed, (*map(float, colour), 255.0),
                   max(1, int(round(thickness))), cv2.LINE_AA, SHIFT)
 
 
@@ -105,7 +101,7 @@ def draw_head(person: Person, tone: np.ndarray, s: float, light: np.ndarray,
     fill(rgba, label, at(face_outline(a, b)), face_tone, skin_value)
     face_alpha = rgba[..., 3].copy()
     for side in (-1, 1):  # cheeks
-        cv2.circle(rgba, tuple(_pts(at([side * 0.48 * a, 0.32 * b]))), int(0.28 * a * 16),
+        cv2.circle(rgba, tuple(fix(at([side * 0.48 * a, 0.32 * b]))), int(0.28 * a * 16),
                    (*skin.region(tone, "cheek"), 255), -1, cv2.LINE_AA, SHIFT)
     # The hair cap: a larger ellipse above the hairline, clipped by the face below it.
     cap = ellipse_points(0, -0.3 * b, 1.1 * a, 0.82 * b, t0=math.pi * 0.94, t1=math.pi * 2.06)
@@ -157,7 +153,7 @@ def _structure(rgba, person: Person, tone, a, b, at, rng) -> None:
         outline = face_outline(a, b)
         lower = np.vstack([outline[outline[:, 1] > 0.25 * b], [[0.0, 0.4 * b]]])
         mask = np.zeros(rgba.shape[:2], np.uint8)
-        cv2.fillPoly(mask, [_pts(at(lower))], 255, cv2.LINE_AA, SHIFT)
+        cv2.fillPoly(mask, [fix(at(lower))], 255, cv2.LINE_AA, SHIFT)
         dots = (rng.random(mask.shape) < STUBBLE_DENSITY) & (mask > 0)
         rgba[dots, :3] = (rgba[dots, :3] * STUBBLE_DARKEN).astype(np.uint8)
 
@@ -172,11 +168,11 @@ def _features(rgba, person: Person, tone, a, b, at, rng) -> None:
         fill(rgba, None, at(ellipse_points(cx, eye_y - 0.02 * b, 0.34 * a, 0.12 * b)),
              skin.region(tone, "shadow") * 1.25, 0)
         fill(rgba, None, at(ellipse_points(cx, eye_y, 0.24 * a, 0.065 * b)), (232, 226, 220), 0)
-        cv2.circle(rgba, tuple(_pts(at([cx + side * 0.02 * a, eye_y]))), int(0.085 * b * 16),
+        cv2.circle(rgba, tuple(fix(at([cx + side * 0.02 * a, eye_y]))), int(0.085 * b * 16),
                    (*person.eye_rgb, 255), -1, cv2.LINE_AA, SHIFT)
-        cv2.circle(rgba, tuple(_pts(at([cx + side * 0.02 * a, eye_y]))), int(0.04 * b * 16),
+        cv2.circle(rgba, tuple(fix(at([cx + side * 0.02 * a, eye_y]))), int(0.04 * b * 16),
                    (15, 12, 12, 255), -1, cv2.LINE_AA, SHIFT)
-        cv2.circle(rgba, tuple(_pts(at([cx + side * 0.05 * a, eye_y - 0.025 * b]))),
+        cv2.circle(rgba, tuple(fix(at([cx + side * 0.05 * a, eye_y - 0.025 * b]))),
                    int(0.016 * b * 16), (245, 245, 245, 255), -1, cv2.LINE_AA, SHIFT)
         stroke(rgba, at(ellipse_points(cx, eye_y + 0.01 * b, 0.26 * a, 0.08 * b, n=16,
                                        t0=math.pi * 1.05, t1=math.pi * 1.95)), (40, 30, 28),
@@ -259,7 +255,7 @@ def draw_torso(rgb: np.ndarray, label: np.ndarray, person: Person, tone: np.ndar
 
 
 def _capsule(canvas, label, a, b, width, colour, value) -> None:
-    p, q = tuple(_pts(a)), tuple(_pts(b))
+    p, q = tuple(fix(a)), tuple(fix(b))
     cv2.line(canvas, p, q, (*map(float, colour), 255.0), max(1, int(round(width))), cv2.LINE_AA,
              SHIFT)
     if label is not None:

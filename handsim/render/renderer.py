@@ -25,9 +25,9 @@ class Renderer:
         sc = scene.scenario
         self.scene = scene
         self.height, self.width = scene.camera.height, scene.camera.width
-        self.tone = skin.draw_tone(sc.person.skin_rgb, rng)
-        self.static = StaticLayers(scene, self.tone, rng)
-        self.arm = ArmLayer(scene, self.tone, rng)
+        tone = skin.draw_tone(sc.person.skin_rgb, rng)
+        self.static = StaticLayers(scene, tone, rng)
+        self.arm = ArmLayer(scene, tone, rng)
         self.noise = sensor.NoiseTile(sc.camera.noise_sigma / math.sqrt(max(sc.lighting.gain,
                                                                               0.1)),
                                       self.height, self.width, rng)

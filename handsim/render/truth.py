@@ -28,6 +28,8 @@ import numpy as np
 from handsim.render.arm import KEYPOINT_PARTS, LayerTruth
 from handsim.render.labels import FACE_SKIN, HAND
 
+#: The two ways a point can be "on the hand" (see the module docstring).
+CRITERIA = ("mask", "hull")
 #: The hand counts as over the face when at least this fraction of its visible pixels cover
 #: face or neck skin.
 OVER_FACE_FRACTION = 0.10

@@ -15,7 +15,7 @@ import numpy as np
 
 from handsim.errors import ScenarioError
 from handsim.world import factors as fx
-from handsim.world.scenario import MOTIONS, Scenario, load_people, parse_scenario
+from handsim.world.scenario import MAX_SEED, MOTIONS, Scenario, load_people, parse_scenario
 
 RANDOM_FRAMES = 300  # [frames] 10 s at 30 fps, a quick-suite clip
 CHOICES = ("person", "kind", "posture_change", "frames")
@@ -32,7 +32,7 @@ def sample_scenario(rng: np.random.Generator, **fixed: Any) -> Scenario:
     draws = {"person": people[int(rng.integers(len(people)))],
              "kind": MOTIONS[int(rng.integers(len(MOTIONS)))],
              "posture_change": bool(rng.random() < 0.5),
-             "seed": int(rng.integers(0, 2**31 - 1))}
+             "seed": int(rng.integers(0, MAX_SEED))}
     values = fx.sample_factors(rng, {k: v for k, v in fixed.items() if k in fx.FACTORS})
     choice = {**draws, **{k: v for k, v in fixed.items() if k in CHOICES}}
     data = {"frames": choice.get("frames", RANDOM_FRAMES), "seed": draws["seed"],

@@ -35,6 +35,8 @@ SPEED_SPREAD = 0.1
 POSTURES = ("open", "spread", "relaxed", "fist", "point", "pinch", "thumb_up")
 MOTIONS = ("across_face", "around_face", "free")
 SUITES = ("quick", "table1", "extra")
+#: The largest seed (numpy's legacy seed range, which every seed here keeps to).
+MAX_SEED = 2**31 - 1
 PEOPLE_FILE = "people.toml"
 
 RGB = tuple[int, int, int]
@@ -157,7 +159,7 @@ class Scenario:
     name: str
     frames: int = field(metadata=bounded(2, 1_000_000))
     person: Person
-    seed: int = field(default=0, metadata=bounded(0, 2**31 - 1))
+    seed: int = field(default=0, metadata=bounded(0, MAX_SEED))
     sleeves: str = field(default="long", metadata=one_of("long", "short"))
     #: Where the sleeve ends, in place of ``sleeves``: 0 at mid upper arm (short), 1 at the
     #: wrist (long), between along the arm; Table 1 counts below 0.5 as short.
