@@ -31,8 +31,9 @@ def _run_folder(ns: argparse.Namespace, extra_inputs: dict | None = None) -> Pat
 
 
 def _run_kwargs(ns: argparse.Namespace) -> dict:
-    if ns.address and ns.executor != "ray":
-        raise HandsimError("--address is for --executor ray")
+    from handsim.eval import executors
+
+    executors.check(ns.executor, ns.address)
     return {"seeds": ns.seeds, "criterion": ns.criterion, "executor": ns.executor,
             "address": ns.address}
 
@@ -44,8 +45,9 @@ def _say_failures(results: dict) -> None:
         if r.get("failed"):
             failed.setdefault(r["tracker"], []).append(r["failed"])
     for name, why in failed.items():
-        print(f"handtrack: {name} failed on {len(why)} of {len(results['sequences'])} sequences "
-              f"(counted as 0 frames): {why[0]}", file=sys.stderr)
+        runs = sum(r["tracker"] == name for r in results["runs"])
+        print(f"handtrack: {name} failed on {len(why)} of its {runs} runs (counted as 0 frames):"
+              f" {why[0]}", file=sys.stderr)
 
 
 def bench(ns: argparse.Namespace) -> int:
@@ -54,9 +56,11 @@ def bench(ns: argparse.Namespace) -> int:
 
     trackers = a.tracker_list(ns.trackers)
     params = a.tracker_params(ns.params, trackers)
+    run_kwargs = _run_kwargs(ns)
     baseline_path = Path(ns.baseline) if ns.baseline else None
     out = _run_folder(ns, {"--baseline": baseline_path})
-    out.mkdir(parents=True, exist_ok=True)  # a report may go inside it (--junit out/r.xml)
+    if ns.junit:
+        out.mkdir(parents=True, exist_ok=True)  # the report may go inside it (--junit out/r.xml)
     junit = ns.junit and outputs.output_file("--junit", ns.junit, (".xml",))
     outputs.check_distinct({"--baseline": baseline_path},
                            {"--out results": out / results.RESULTS, "--junit": junit})
@@ -64,7 +68,7 @@ def bench(ns: argparse.Namespace) -> int:
     start = time.perf_counter()
     with a.progress(_suite_frames(ns.suite) * ns.seeds, f"bench {ns.suite}") as bar:
         res = bench(ns.suite, trackers, ns.jobs, out, ns.resume, params, progress=bar.update,
-                    force=ns.force, **_run_kwargs(ns))
+                    force=ns.force, **run_kwargs)
     elapsed = time.perf_counter() - start
     for name, plot in ((results.TABLE2_PNG, report.plot_table2),
                        (results.PRECISION_PNG, report.plot_precision)):
@@ -99,6 +103,7 @@ def sweep(ns: argparse.Namespace) -> int:
     runs = [{ns.tracker: {**base, ns.param: v}} for v in values]
     for p in runs:
         check_trackers([ns.tracker], p)
+    run_kwargs = _run_kwargs(ns)
     out = _run_folder(ns)
     by_value = []
     with a.progress(_suite_frames(ns.suite) * len(values) * ns.seeds,
@@ -106,7 +111,7 @@ def sweep(ns: argparse.Namespace) -> int:
         for v, p in zip(values, runs, strict=True):
             sub = out / f"sweep_{ns.tracker.replace(':', '.')}_{ns.param}_{v}"
             by_value.append(bench(ns.suite, [ns.tracker], ns.jobs, sub, ns.resume, p,
-                                  progress=bar.update, force=ns.force, **_run_kwargs(ns)))
+                                  progress=bar.update, force=ns.force, **run_kwargs))
     table, fig3 = report.figure3(ns.tracker, ns.param, values, by_value)
     with outputs.atomic(out / "figure3.json") as tmp:
         tmp.write_text(json.dumps({"tracker": ns.tracker, "param": ns.param,

@@ -134,6 +134,7 @@ def bench(suite: str | Sequence[Scenario] = "quick",
     """
     if criterion not in CRITERIA:
         raise HandsimError(f"--criterion must be one of {', '.join(CRITERIA)}, got {criterion!r}")
+    executors.check(executor, address)  # before any file is written
     trackers = list(trackers)
     check_trackers(trackers, params)
     label = suite if isinstance(suite, str) else (name or "scenarios")

@@ -122,15 +122,20 @@ def _ray_job(fn, job):
     return fn(job)
 
 
+def check(executor: str, address: str | None) -> None:
+    """One-line errors for an unknown executor, or an address without Ray."""
+    if executor not in EXECUTORS:
+        raise HandsimError(f"unknown executor {executor!r}; choose {' or '.join(EXECUTORS)}")
+    if address and executor != "ray":
+        raise HandsimError("--address is for --executor ray")
+
+
 def run(fn: Callable[[tuple], list[dict]], jobs: Sequence[tuple], executor: str = "local",
         processes: int | None = None, address: str | None = None
         ) -> Iterator[tuple[tuple, list[dict]]]:
     """``(job, fn(job))`` for every job, as they finish, on ``executor``."""
-    if executor not in EXECUTORS:
-        raise HandsimError(f"unknown executor {executor!r}; choose {' or '.join(EXECUTORS)}")
+    check(executor, address)
     processes = max(1, processes or os.cpu_count() or 1)
     if executor == "ray":
         return run_ray(fn, jobs, processes, address)
-    if address:
-        raise HandsimError("--address is for --executor ray")
     return run_local(fn, jobs, processes)
