@@ -175,10 +175,13 @@ class HandTrackingEnv(gym.Env):
     # -- ground truth ---------------------------------------------------------------------------
     def ground_truth(self) -> tuple[np.ndarray, np.ndarray]:
         """(hand mask (H, W) bool, label image (H, W) uint8) of the current frame, fresh copies."""
+        return self.hand_mask(), self._renderer.label_image(self._layer)
+
+    def hand_mask(self) -> np.ndarray:
+        """(H, W) bool hand mask of the current frame (without the label image's cost)."""
         if self._scene is None:
-            raise HandsimError("call reset() before ground_truth()")
-        return (gt.full_mask(self._truth, self._frame.shape[:2]),
-                self._renderer.label_image(self._layer))
+            raise HandsimError("call reset() before ground_truth() or hand_mask()")
+        return gt.full_mask(self._truth, self._frame.shape[:2])
 
     def hand_contains(self, points: np.ndarray, criterion: str = "mask") -> np.ndarray:
         """(N,) bool: which (N, 2) points [px] are on the hand of the current frame.

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import csv
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import cv2
@@ -49,6 +49,22 @@ def sheet_frames(n_frames: int) -> set[int]:
     return {int(round(i * (n_frames - 1) / max(k - 1, 1))) for i in range(min(k, n_frames))}
 
 
+def rollout(env, seed: int) -> Iterator[tuple[int, np.ndarray, dict]]:
+    """(frame index, observation, info) of ``env``'s whole scenario from ``seed``.
+
+    The action each step is the previous frame's true centroid (or the image centre), so the
+    clip is the scenario's, whatever tracker may later watch it.
+    """
+    h, w = env.observation_space.shape[:2]
+    obs, info = env.reset(seed=seed)
+    for frame in range(env.unwrapped.scenario.frames):
+        if frame:
+            c = info["hand_centroid"]
+            action = c if np.all(np.isfinite(c)) else np.array([w / 2, h / 2])
+            obs, _, _, _, info = env.step(np.asarray(action, np.float32))
+        yield frame, obs, info
+
+
 def render_clip(env, seed: int, out: Path, truth: Path, preview: Path | None,
                 progress: Callable[[int], None] | None = None, frames_dir: Path | None = None,
                 masks: Path | None = None, keypoints: Path | None = None) -> dict:
@@ -59,10 +75,7 @@ def render_clip(env, seed: int, out: Path, truth: Path, preview: Path | None,
     streamed), for exact scoring; ``keypoints`` the 21 hand keypoints per frame (CSV, see
     :data:`~handsim.eval.truthfile.KEYPOINT_HEADER`), for pose estimators. Every output is
     written under a temporary name and renamed into place once the whole clip is rendered: an
-    interrupted render leaves no output at all.
-
-    The action each step is the previous frame's true centroid (or the image centre), so the
-    clip is the scenario's, whatever tracker may later watch it.
+    interrupted render leaves no output at all. The frames are :func:`rollout`'s.
     """
     scenario = env.unwrapped.scenario
     h, w = env.observation_space.shape[:2]
@@ -74,38 +87,28 @@ def render_clip(env, seed: int, out: Path, truth: Path, preview: Path | None,
         tmp_frames = stack.enter_context(atomic(frames_dir)) if frames_dir else None
         tmp_masks = stack.enter_context(atomic(masks)) if masks else None
         tmp_kp = stack.enter_context(atomic(keypoints)) if keypoints else None
-        kp_file = stack.enter_context(tmp_kp.open("w", newline="")) if tmp_kp else None
-        kp_rows = csv.writer(kp_file) if kp_file else None
-        if kp_rows:
-            kp_rows.writerow(KEYPOINT_HEADER)
+        rows = _csv(stack, tmp_truth, TRUTH_HEADER)
+        kp_rows = _csv(stack, tmp_kp, KEYPOINT_HEADER) if tmp_kp else None
         if tmp_frames is not None:
             tmp_frames.mkdir()
         mask_writer = MaskWriter(tmp_masks, scenario.frames, (h, w)) if masks else None
         writer = open_video(tmp_out, scenario.camera.fps, (w, h))
         try:
-            with tmp_truth.open("w", newline="") as fh:
-                rows = csv.writer(fh)
-                rows.writerow(TRUTH_HEADER)
-                obs, info = env.reset(seed=seed)
-                for frame in range(scenario.frames):
-                    if frame:
-                        c = info["hand_centroid"]
-                        action = c if np.all(np.isfinite(c)) else np.array([w / 2, h / 2])
-                        obs, _, _, _, info = env.step(action.astype(np.float32))
-                    bgr = cv2.cvtColor(obs, cv2.COLOR_RGB2BGR)
-                    writer.write(bgr)
-                    if tmp_frames is not None:
-                        cv2.imwrite(str(tmp_frames / f"{frame:06d}.png"), bgr)
-                    if mask_writer is not None:
-                        mask_writer.write(env.unwrapped.ground_truth()[0])
-                    rows.writerow(truth_row(frame, info))
-                    if kp_rows:
-                        kp_rows.writerow(keypoint_row(frame, info))
-                    over_face += info["over_face"]
-                    if frame in shown:
-                        picked.append((frame, obs))
-                    if progress:
-                        progress(1)
+            for frame, obs, info in rollout(env, seed):
+                bgr = cv2.cvtColor(obs, cv2.COLOR_RGB2BGR)
+                writer.write(bgr)
+                if tmp_frames is not None:
+                    cv2.imwrite(str(tmp_frames / f"{frame:06d}.png"), bgr)
+                if mask_writer is not None:
+                    mask_writer.write(env.unwrapped.hand_mask())
+                rows.writerow(truth_row(frame, info))
+                if kp_rows:
+                    kp_rows.writerow(keypoint_row(frame, info))
+                over_face += info["over_face"]
+                if frame in shown:
+                    picked.append((frame, obs))
+                if progress:
+                    progress(1)
         finally:
             writer.release()
             if mask_writer is not None:
@@ -119,4 +122,11 @@ def render_clip(env, seed: int, out: Path, truth: Path, preview: Path | None,
             "seconds": scenario.frames / scenario.camera.fps}
 
 
-__all__ = ["render_clip", "contact_sheet"]
+def _csv(stack: contextlib.ExitStack, path: Path, header: tuple[str, ...]):
+    """A CSV writer on ``path``, closed with ``stack``, its header written."""
+    rows = csv.writer(stack.enter_context(path.open("w", newline="")))
+    rows.writerow(header)
+    return rows
+
+
+__all__ = ["render_clip", "rollout", "contact_sheet"]

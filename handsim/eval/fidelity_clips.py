@@ -40,15 +40,11 @@ class FaceFinder:
 def sim_stream(scenario) -> Iterator[tuple[np.ndarray, object, object]]:
     """(frame, hand box, face box) of a simulated clip, both boxes from the ground truth."""
     from handsim.env import HandTrackingEnv
+    from handsim.eval.clip import rollout
     from handsim.render.labels import FACE_SKIN
 
     env = HandTrackingEnv(scenario)
-    obs, info = env.reset(seed=env.scenario.seed)
-    for k in range(env.scenario.frames):
-        if k:
-            c = info["hand_centroid"]
-            action = c if np.all(np.isfinite(c)) else np.array([320.0, 240.0])
-            obs, _, _, _, info = env.step(np.asarray(action, np.float32))
+    for _, obs, info in rollout(env, env.scenario.seed):
         face = cv2.boundingRect((env.unwrapped.ground_truth()[1] == FACE_SKIN).astype(np.uint8))
         hand = np.asarray(info["hand_bbox"], float) if info["hand_visible_fraction"] > 0 else None
         yield obs, hand, (np.asarray(face, float) if face[2] else None)
