@@ -82,12 +82,12 @@ def assemble(suite: str, trackers: Sequence[str], sequences: list[dict], runs: l
                                        rank[r["tracker"]]))
     types = sorted({s["type"] for s in sequences})
     by_type = {t: {ty: 0.0 for ty in types} for t in trackers}
-    for t in trackers:
-        for s in sequences:
-            got = [r["tracked_frames"] for r in runs
-                   if r["tracker"] == t and r["sequence"] == s["name"]]
-            if got:
-                by_type[t][s["type"]] += sum(got) / len(got)
+    episodes: dict[tuple[str, str], list[int]] = {}  # (tracker, sequence): tracked per seed
+    for r in runs:
+        episodes.setdefault((r["tracker"], r["sequence"]), []).append(r["tracked_frames"])
+    kind = {s["name"]: s["type"] for s in sequences}
+    for (t, name), got in episodes.items():
+        by_type[t][kind[name]] += sum(got) / len(got)
     by_type = {t: {ty: _number(v) for ty, v in row.items()} for t, row in by_type.items()}
     frames = {ty: sum(s["frames"] for s in sequences if s["type"] == ty) for ty in types}
     return {
