@@ -75,7 +75,7 @@ def main() -> None:
     p.add_argument("--json", action="store_true")
     p.add_argument("--scenario", default="quick/001")
     p.add_argument("--repeats", type=int, default=5)
-    p.add_argument("--trackers", default=",".join(tracker.PUBLISHED),
+    p.add_argument("--trackers", default=",".join(tracker.BENCH),
                    help="comma-separated names (default: the published four; add opencv-mil, "
                    "plugins or import paths to compare)")
     a = p.parse_args()

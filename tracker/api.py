@@ -29,7 +29,9 @@ class TrackResult:
     box : (x, y, w, h) float, px. The tracked region.
     points : (N, 2) float32, px. Features (flock trackers) or particles (MSEPF); (0, 2) if none.
     groups : (N,) int8. Sub-flock of each point (0, or 0/1 while HTFOA is split).
-    lost : bool. The tracker has lost the target (it stays lost until ``init``).
+    lost : bool. The tracker has lost the target. For most trackers it stays lost until
+        ``init``; one that ``recovers`` (the guided flock) reports it per frame: true while the
+        hand is not found, false again once it has found it.
     """
 
     centroid: tuple[float, float]
@@ -83,6 +85,9 @@ class Tracker(ABC):
     """Base class: argument checks here, the algorithm in :meth:`_init` and :meth:`_update`."""
 
     name: str = ""
+    #: False: once lost, ``update`` returns the lost result until ``init`` (the paper's
+    #: trackers). True: ``update`` goes on after a loss and ``lost`` is per frame.
+    recovers: bool = False
 
     def __init__(self) -> None:
         self._shape: tuple[int, ...] | None = None
@@ -104,7 +109,7 @@ class Tracker(ABC):
         if self._lost_result is not None:
             return self._lost_result
         result = self._update(frame)
-        if result.lost:
+        if result.lost and not self.recovers:
             self._lost_result = result
         return result
 

@@ -133,6 +133,16 @@ class HueSatModel:
         valid = cv2.inRange(hsv, (0, HS_MIN_SAT, HS_MIN_VAL), (180, 255, 255))
         return cv2.bitwise_and(bp, valid)
 
+    def prob_at(self, frame: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """(N,) likelihood in [0, 1] of the pixels at (N, 2) positions (x, y), clipped to the
+        frame: the back-projection of those pixels only."""
+        if len(points) == 0:
+            return np.zeros(0)
+        H, W = frame.shape[:2]
+        xi = np.clip(np.round(points[:, 0]).astype(np.intp), 0, W - 1)
+        yi = np.clip(np.round(points[:, 1]).astype(np.intp), 0, H - 1)
+        return self.backproject(frame[yi, xi][:, None, :]).ravel() / 255.0
+
 
 def _hs_hist(rgb: np.ndarray, mask: np.ndarray | None) -> np.ndarray:
     hsv = cv2.cvtColor(np.ascontiguousarray(rgb), cv2.COLOR_RGB2HSV)
@@ -140,6 +150,13 @@ def _hs_hist(rgb: np.ndarray, mask: np.ndarray | None) -> np.ndarray:
     if mask is not None:
         valid = cv2.bitwise_and(valid, mask)
     return cv2.calcHist([hsv], [0, 1], valid, list(HS_BINS), [0, 180, 0, 256])
+
+
+def _strips_hist(frame: np.ndarray, box, like: np.ndarray) -> np.ndarray:
+    """The hue-saturation histogram of HandVu's background strips of ``box``."""
+    return sum((_hs_hist(frame[y:d, x:c], None) for x, y, c, d in background_strips(box,
+                                                                                 frame.shape)),
+               start=np.zeros_like(like))
 
 
 def learn_hue_sat(frame: np.ndarray, box) -> HueSatModel:
@@ -151,9 +168,38 @@ def learn_hue_sat(frame: np.ndarray, box) -> HueSatModel:
     x0, y0, x1, y1 = _int_box(box, frame.shape)
     core = (elliptical_prior(x1 - x0, y1 - y0) >= PRIOR_FOREGROUND).astype(np.uint8)
     f = _hs_hist(frame[y0:y1, x0:x1], core)
-    b = sum((_hs_hist(frame[y:d, x:c], None) for x, y, c, d in background_strips(box,
-                                                                                 frame.shape)),
-            start=np.zeros_like(f))
+    b = _strips_hist(frame, box, f)
+    return HueSatModel(hue_sat_ratio(f, b))
+
+
+def hue_sat_ratio(f: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """f / (f + b) of two hue-saturation histograms, each normalised by its total, x 255."""
     fn, bn = f / max(float(f.sum()), 1.0), b / max(float(b.sum()), 1.0)
     ratio = np.divide(fn, fn + bn, out=np.zeros_like(fn), where=(fn + bn) > 0)
-    return HueSatModel((ratio * 255).astype(np.float32))
+    return (ratio * 255).astype(np.float32)
+
+
+def learn_hue_sat_at(frame: np.ndarray, points: np.ndarray, radius: int, box) -> HueSatModel:
+    """The ratio histogram of pixels within ``radius`` of (N, 2) ``points`` (features the flock
+    agrees are on the hand) against HandVu's background strips of ``box``: what the hand looks
+    like now, from the hand's own pixels only."""
+    x0, y0, x1, y1 = _int_box(box, frame.shape)
+    mask = np.zeros((y1 - y0, x1 - x0), np.uint8)
+    xy = np.round(np.asarray(points) - (x0, y0)).astype(np.intp)
+    inside = (xy >= 0).all(axis=1) & (xy[:, 0] < x1 - x0) & (xy[:, 1] < y1 - y0)
+    mask[xy[inside, 1], xy[inside, 0]] = 255
+    disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * radius + 1, 2 * radius + 1))
+    mask = cv2.dilate(mask, disc)
+    f = _hs_hist(frame[y0:y1, x0:x1], mask)
+    b = _strips_hist(frame, box, f)
+    # Spread over the neighbouring bins (the colour a drifting light gives the hand next),
+    # its peak kept at the ratio's.
+    ratio = hue_sat_ratio(f, b)
+    spread = cv2.GaussianBlur(ratio, (3, 3), 0)
+    return HueSatModel(spread * np.float32(ratio.max() / max(float(spread.max()), 1e-9)))
+
+
+def blend(model: HueSatModel, new: HueSatModel, rate: float) -> HueSatModel:
+    """(1 - rate) x model + rate x new: a colour model that follows slow changes of light and
+    white balance while a single frame cannot replace it."""
+    return HueSatModel(((1 - rate) * model.hist + rate * new.hist).astype(np.float32))

@@ -104,6 +104,24 @@ def place_randomly(points: np.ndarray, index: int, centre: np.ndarray, size: tup
     return out
 
 
+def place_many(count: int, centre: np.ndarray, size: tuple[float, float],
+               prob: Callable[[np.ndarray], np.ndarray], rng: np.random.Generator,
+               shape: tuple[int, int]) -> np.ndarray:
+    """(count, 2) random pixels of the box ``size`` around ``centre``, each the first of
+    PLACE_TRIES candidates with colour probability >= PLACE_MIN_PROB (else the most probable):
+    :func:`place_randomly`'s rule for many features at once, without its spacing test (the
+    collision rule that runs next spaces them)."""
+    H, W = shape
+    half = np.asarray(size, float) / 2
+    lo = np.clip(np.asarray(centre, float) - half, 0, (W - 1, H - 1))
+    hi = np.clip(np.asarray(centre, float) + half, 0, (W - 1, H - 1))
+    cand = rng.uniform(lo, np.maximum(hi, lo + 1e-6), (count, PLACE_TRIES, 2))
+    p = prob(cand.reshape(-1, 2)).reshape(count, PLACE_TRIES)
+    good = p >= PLACE_MIN_PROB
+    pick = np.where(good.any(axis=1), good.argmax(axis=1), p.argmax(axis=1))
+    return cand[np.arange(count), pick]
+
+
 def centre_in_box(points: np.ndarray, centre: np.ndarray, half: tuple[float, float]
                   ) -> np.ndarray:
     """HandVu's centring: a feature outside the box centre +/- ``half`` moves halfway to the

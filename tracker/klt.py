@@ -75,16 +75,22 @@ def roi(points: np.ndarray, extra: tuple[float, float, float, float], margin: in
 
 
 def track(prev: np.ndarray, curr: np.ndarray, points: np.ndarray, origin: tuple[int, int],
-          lk: LKSettings) -> tuple[np.ndarray, np.ndarray]:
+          lk: LKSettings, guess: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Track (N, 2) frame points from crop ``prev`` to crop ``curr`` (both at ``origin``).
 
-    Returns the new positions (N, 2) float32 in frame pixels and a (N,) bool: status 1 and
-    error under ``lk.max_error``. Failed points keep their old position.
+    ``guess`` (2,) [px], if given, is the expected displacement: the search starts there
+    (``OPTFLOW_USE_INITIAL_FLOW``), so motion beyond the pyramid's reach is followed when it is
+    predicted. Returns the new positions (N, 2) float32 in frame pixels and a (N,) bool: status
+    1 and error under ``lk.max_error``. Failed points keep their old position.
     """
     o = np.array(origin, np.float32)
     p0 = (points.astype(np.float32) - o).reshape(-1, 1, 2)
-    p1, status, err = cv2.calcOpticalFlowPyrLK(prev, curr, p0, None, winSize=(lk.win, lk.win),
-                                               maxLevel=lk.levels, criteria=lk.criteria)
+    flags, p1 = 0, None
+    if guess is not None:
+        flags, p1 = cv2.OPTFLOW_USE_INITIAL_FLOW, p0 + np.asarray(guess, np.float32)
+    p1, status, err = cv2.calcOpticalFlowPyrLK(prev, curr, p0, p1, winSize=(lk.win, lk.win),
+                                               maxLevel=lk.levels, criteria=lk.criteria,
+                                               flags=flags)
     ok = (status.ravel() == 1) & (err.ravel() < lk.max_error)
     new = np.where(ok[:, None], p1.reshape(-1, 2) + o, points)
     return new.astype(np.float32), ok

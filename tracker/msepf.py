@@ -30,8 +30,9 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from tracker import colour
+from tracker import colour, likelihood, particles
 from tracker.api import Tracker, TrackResult
+from tracker.likelihood import mean_shift
 from tracker.params import check, rng_field
 
 
@@ -53,42 +54,6 @@ class MSEPFParams:
 
     def __post_init__(self) -> None:
         check(self)
-
-
-def window_sums(integral: np.ndarray, x0: np.ndarray, y0: np.ndarray, x1: np.ndarray,
-                y1: np.ndarray) -> np.ndarray:
-    """Sums over windows [x0, x1) x [y0, y1) of the image whose ``cv2.integral`` is given."""
-    return integral[y1, x1] - integral[y0, x1] - integral[y1, x0] + integral[y0, x0]
-
-
-def mean_shift(L: np.ndarray, centres: np.ndarray, size: np.ndarray, iterations: int
-               ) -> tuple[np.ndarray, np.ndarray]:
-    """Move (P, 2) window centres toward the centroid of L in (P, 2) windows; O(1) per step.
-
-    Returns the new centres and each window's mean of L after the last step.
-    """
-    h, w = L.shape
-    yy, xx = np.mgrid[0:h, 0:w].astype(np.float32)
-    s, sx, sy = (cv2.integral(img, sdepth=cv2.CV_64F) for img in (L, L * xx, L * yy))
-    c = centres.astype(np.float64).copy()
-    half = size / 2.0
-
-    def corners(c):
-        x0 = np.clip(np.round(c[:, 0] - half[:, 0]), 0, w).astype(np.intp)
-        x1 = np.clip(np.round(c[:, 0] + half[:, 0]), 0, w).astype(np.intp)
-        y0 = np.clip(np.round(c[:, 1] - half[:, 1]), 0, h).astype(np.intp)
-        y1 = np.clip(np.round(c[:, 1] + half[:, 1]), 0, h).astype(np.intp)
-        return x0, y0, x1, y1
-
-    for _ in range(iterations):
-        box = corners(c)
-        m0 = window_sums(s, *box)
-        has = m0 > 1e-9
-        c[has, 0] = window_sums(sx, *box)[has] / m0[has] + 0.5
-        c[has, 1] = window_sums(sy, *box)[has] / m0[has] + 0.5
-    x0, y0, x1, y1 = corners(c)
-    area = np.maximum((x1 - x0) * (y1 - y0), 1)
-    return c, window_sums(s, x0, y0, x1, y1) / area
 
 
 class MSEPF(Tracker):
@@ -120,9 +85,9 @@ class MSEPF(Tracker):
         p, rng = self.p, self.rng
         n = p.n_particles
         before = self.pos.copy()
-        self.pos += self.vel + rng.normal(0, p.position_noise * self.spread, (n, 2))
-        self.vel = p.velocity_damping * self.vel + rng.normal(0, p.velocity_noise * self.spread,
-                                                              (n, 2))
+        self.pos, self.vel = particles.drift(self.pos, self.vel, p.position_noise * self.spread,
+                                             p.velocity_noise * self.spread, p.velocity_damping,
+                                             rng)
         self.logs += rng.normal(0, p.scale_noise, n)
         size = self.base[None] * np.exp(self.logs)[:, None]
         H, W = frame.shape[:2]
@@ -138,21 +103,18 @@ class MSEPF(Tracker):
         local, rho = mean_shift(L, self.pos - (x0, y0), size, p.mean_shift_iterations)
         self.pos = local + (x0, y0)
         self.vel = self.pos - before
-        weights = np.exp(-p.likelihood_sharpness * (1 - rho))
-        weights /= weights.sum()
+        weights = particles.weights(rho, p.likelihood_sharpness)
         self.estimate = weights @ self.pos
         self.size = weights @ size
         lost = bool(rho.max() < p.lost_below)
-        keep = systematic_resample(weights, rng)
+        keep = particles.systematic_resample(weights, rng)
         self.pos, self.vel, self.logs = self.pos[keep], self.vel[keep], self.logs[keep]
         return self._result(lost)
 
     def _likelihood(self, rgb: np.ndarray, gray: np.ndarray, prev: np.ndarray) -> np.ndarray:
         skin = self.model.backproject(np.ascontiguousarray(rgb)).astype(np.float32) / 255.0
-        moving = cv2.absdiff(gray, prev) > self.p.motion_threshold
-        moving = cv2.dilate(moving.astype(np.uint8), np.ones((5, 5), np.uint8))
-        f = self.p.motion_floor
-        return skin * (f + (1 - f) * moving.astype(np.float32))
+        return likelihood.skin_motion(skin, gray, prev, self.p.motion_threshold,
+                                      self.p.motion_floor)
 
     def _result(self, lost: bool) -> TrackResult:
         c = self.estimate
@@ -160,10 +122,3 @@ class MSEPF(Tracker):
         return TrackResult((float(c[0]), float(c[1])),
                            (float(c[0] - w / 2), float(c[1] - h / 2), float(w), float(h)),
                            self.pos.astype(np.float32), np.zeros(len(self.pos), np.int8), lost)
-
-
-def systematic_resample(weights: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-    """Indices of a systematic resampling of normalised ``weights`` (one uniform draw)."""
-    n = len(weights)
-    positions = (rng.random() + np.arange(n)) / n
-    return np.minimum(np.searchsorted(np.cumsum(weights), positions), n - 1)

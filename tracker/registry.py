@@ -25,19 +25,25 @@ from tracker import opencv
 from tracker.api import ProtocolError, Tracker, Wrapped
 from tracker.camshift import CamShift, CamShiftParams
 from tracker.fof import FoF, FoFParams
+from tracker.guided import Guided, GuidedParams
 from tracker.htfoa import HTFOA, HTFOAParams
 from tracker.msepf import MSEPF, MSEPFParams
 from tracker.params import build
 
 ENTRY_POINT_GROUP = "handtrack.trackers"
 BUILTIN = {
+    "guided": (Guided, GuidedParams),
     "htfoa": (HTFOA, HTFOAParams),
     "fof": (FoF, FoFParams),
     "msepf": (MSEPF, MSEPFParams),
     "camshift": (CamShift, CamShiftParams),
 }
-#: The paper's trackers: what ``handtrack bench`` runs unless told otherwise.
-PUBLISHED = tuple(BUILTIN)
+#: The paper's trackers.
+PUBLISHED = ("htfoa", "fof", "msepf", "camshift")
+#: The project's own tracker: the default of ``handtrack track`` and ``score``.
+DEFAULT = "guided"
+#: What ``handtrack bench`` and ``stress`` run unless told otherwise: ours, then the paper's.
+BENCH = (DEFAULT, *PUBLISHED)
 
 
 def _plugins() -> dict[str, metadata.EntryPoint]:

@@ -63,10 +63,12 @@ def score(ns: argparse.Namespace) -> int:
 
 
 def add_parsers(sub) -> None:
+    import tracker
+
     t = sub.add_parser("track", help="track a camera, a video or a folder of images")
     t.add_argument("--source", required=True, help="0, /dev/video0, clip.mp4 or frames_dir/")
-    t.add_argument("--tracker", default="htfoa",
-                   help="a tracker name or import path (default: htfoa)")
+    t.add_argument("--tracker", default=tracker.DEFAULT,
+                   help=f"a tracker name or import path (default: {tracker.DEFAULT})")
     t.add_argument("--params", default=None, help='its parameters as JSON: \'{"n_nby": 15}\'')
     t.add_argument("--init", default="auto", help="x,y,w,h or auto (hold a hand in the box)")
     t.add_argument("--out", required=True, help="trajectory CSV, written as it goes")
@@ -79,8 +81,8 @@ def add_parsers(sub) -> None:
     s.add_argument("--video", required=True, help="clip.mp4 or frames_dir/")
     s.add_argument("--truth", required=True, help="truth.csv (ours) or groundtruth_rect.txt")
     s.add_argument("--masks", default=None, help="hand masks from handtrack render --masks")
-    s.add_argument("--tracker", default="htfoa",
-                   help="a tracker name or import path (default: htfoa)")
+    s.add_argument("--tracker", default=tracker.DEFAULT,
+                   help=f"a tracker name or import path (default: {tracker.DEFAULT})")
     s.add_argument("--params", default=None, help='its parameters as JSON: \'{"n_nby": 15}\'')
     s.add_argument("--criterion", choices=("hull", "mask"), default="hull",
                    help="with --masks: inside the hand's convex hull (default) or on a hand "

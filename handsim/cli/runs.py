@@ -161,9 +161,9 @@ def add_parsers(sub) -> None:
     import tracker
 
     b = sub.add_parser("bench", help="score trackers on a suite (the paper's Table 2)")
-    b.add_argument("--trackers", default=",".join(tracker.PUBLISHED),
+    b.add_argument("--trackers", default=",".join(tracker.BENCH),
                    help="comma-separated tracker names or import paths (mypkg.mymod:MyTracker);"
-                   f" default: {','.join(tracker.PUBLISHED)}")
+                   f" default: {','.join(tracker.BENCH)}")
     a.run_options(b)
     b.add_argument("--baseline", default=None,
                    help="a saved results.json to compare with; exit 1 on a regression")
@@ -178,7 +178,7 @@ def add_parsers(sub) -> None:
     a.run_options(w)
     w.set_defaults(func=sweep)
     st = sub.add_parser("stress", help="tracked share against a factor (robustness curves)")
-    st.add_argument("--trackers", default=",".join(tracker.PUBLISHED),
+    st.add_argument("--trackers", default=",".join(tracker.BENCH),
                     help="comma-separated tracker names or import paths")
     st.add_argument("--base", default="quick/001", help="the scenario to vary (default "
                     "quick/001)")

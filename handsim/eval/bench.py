@@ -118,7 +118,7 @@ def write_json(path: Path, data: dict) -> None:
 
 
 def bench(suite: str | Sequence[Scenario] = "quick",
-          trackers: Sequence[str] = ("htfoa", "fof", "msepf", "camshift"),
+          trackers: Sequence[str] = ("guided", "htfoa", "fof", "msepf", "camshift"),
           jobs: int | None = None, out: Path = Path("results"), resume: bool = False,
           params: Mapping[str, dict] | None = None,
           progress: Callable[[int], None] | None = None, force: bool = False, seeds: int = 1,

@@ -21,7 +21,7 @@ from handsim.eval.truthfile import read_truth
 from tracker.api import MIN_BOX_PX
 
 
-def score_clip(video: str, truth_path: Path, tracker_name: str = "htfoa",
+def score_clip(video: str, truth_path: Path, tracker_name: str = "guided",
                masks_path: Path | None = None, params: dict | None = None,
                criterion: str = "hull") -> dict:
     """The bench's metrics for one tracker on one annotated clip.

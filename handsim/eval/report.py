@@ -38,18 +38,21 @@ def table2(results: Mapping) -> str:
     total_frames = sum(frames.values())
     seeds = _seeds(results)
     criterion = results.get("criterion", "mask")
-    head = "| tracker | " + " | ".join(types) + " | total | % of frames | ms/frame |"
-    rule = "|---|" + "---:|" * (len(types) + 3)
+    head = ("| tracker | " + " | ".join(types)
+            + " | total | % of frames | % on hand | ms/frame |")
+    rule = "|---|" + "---:|" * (len(types) + 4)
     per = f", mean of {seeds} seeds per sequence" if seeds > 1 else ""
     lines = [f"Tracked frames until first loss ({criterion} criterion), summed per video type "
              f"(suite `{results['suite']}`, {total_frames} frames{per}; paper: Table 2 on "
-             f"{sum(paper.FRAMES.values())} real frames).", "", head, rule]
+             f"{sum(paper.FRAMES.values())} real frames). \"% on hand\": the share of all "
+             "judged frames on the hand, losses and recoveries included.", "", head, rule]
     for t in results["trackers"]:
         row = results["by_type"][t]
         total = sum(row.values())
         ms = [r["ms_per_frame"] for r in results["runs"] if r["tracker"] == t]
         lines.append(f"| {t} | " + " | ".join(_n(row[ty]) for ty in types)
                      + f" | {_n(total)} | {_pct(total, total_frames)} | "
+                     + f"{_on_hand(results['runs'], t)} | "
                      + (f"{np.median(ms):.2f}" if ms else "-") + " |")
         if t in paper.TABLE2:
             p = paper.TABLE2[t]
@@ -57,7 +60,7 @@ def table2(results: Mapping) -> str:
             ptotal = sum(p.get(ty, 0) for ty in types)
             pframes = sum(paper.FRAMES.get(ty, 0) for ty in types)
             lines.append(f"| {t} (paper) | " + " | ".join(cells) + f" | {ptotal} | "
-                         f"{_pct(ptotal, pframes)} | {paper.MS_PER_FRAME.get(t, '-')} |")
+                         f"{_pct(ptotal, pframes)} | - | {paper.MS_PER_FRAME.get(t, '-')} |")
     lines += ["", "Share of each type's frames tracked, with its 95 % bootstrap interval over "
               "sequences and seeds (ours / paper; * where the paper's share lies outside our "
               "interval):", "",
@@ -79,10 +82,19 @@ def table2(results: Mapping) -> str:
     return "\n".join(lines)
 
 
+def _on_hand(runs: Sequence[Mapping], name: str) -> str:
+    """The share of all judged frames (of every run of ``name``) on the hand: where a tracker
+    that finds the hand again after a loss earns what the first-loss count does not show."""
+    mine = [r for r in runs if r["tracker"] == name]
+    judged = sum(r["judged_frames"] for r in mine)
+    on = sum(r["on_hand_fraction"] * r["judged_frames"] for r in mine if not r.get("failed"))
+    return _pct(on, judged)
+
+
 def parse_table2(text: str) -> dict[str, dict[str, int]]:
     """The 'ours' rows of :func:`table2`'s first table back as {tracker: {type: frames}}."""
     lines = [ln for ln in text.splitlines() if ln.startswith("|")]
-    types = [c.strip() for c in lines[0].strip("|").split("|")][1:-3]
+    types = [c.strip() for c in lines[0].strip("|").split("|")][1:-4]
     out = {}
     for ln in lines[2:]:
         cells = [c.strip() for c in ln.strip("|").split("|")]

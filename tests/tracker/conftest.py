@@ -32,8 +32,10 @@ class Synthetic:
                      (int(cx - 34 + 22 * k), int(cy - 100)), 255, 16)
         return m > 0
 
-    def frame(self, cx: float, cy: float, distractor=None) -> tuple[np.ndarray, np.ndarray]:
-        """RGB frame and hand mask; ``distractor`` (x0, y0, x1, y1) is a static skin patch."""
+    def frame(self, cx: float, cy: float, distractor=None, skin=None
+              ) -> tuple[np.ndarray, np.ndarray]:
+        """RGB frame and hand mask; ``distractor`` (x0, y0, x1, y1) is a static skin patch;
+        ``skin`` the hand's colour (default SKIN)."""
         h, w = self.size
         img = np.empty((h, w, 3), np.uint8)
         img[:] = BACKGROUND
@@ -45,7 +47,8 @@ class Synthetic:
         shift = np.float32([[1, 0, cx - w / 2], [0, 1, cy - h / 2]])  # texture rides along
         tex = cv2.warpAffine(self.hand_tex, shift, (w, h), flags=cv2.INTER_LINEAR,
                              borderMode=cv2.BORDER_REFLECT)
-        col = np.clip(SKIN[None, None] + tex[..., None], 0, 255).astype(np.uint8)
+        tone = SKIN if skin is None else np.asarray(skin, np.float32)
+        col = np.clip(tone[None, None] + tex[..., None], 0, 255).astype(np.uint8)
         img[mask] = col[mask]
         return img, mask
 

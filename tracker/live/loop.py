@@ -49,7 +49,7 @@ def _row(frame: int, t_ms: float, result, waiting: bool) -> list[str]:
             f"{w:.1f}", f"{h:.1f}", str(int(result.lost)), str(len(result.points))]
 
 
-def track(source: str, out: Path, tracker: str = "htfoa", init: str | tuple = "auto",
+def track(source: str, out: Path, tracker: str = "guided", init: str | tuple = "auto",
           video: Path | None = None, view: object = None, params: dict | None = None,
           announce=print) -> Summary:
     """Run ``tracker`` on ``source``; ``view`` is a :class:`tracker.live.view.ViewServer` or None.
@@ -124,7 +124,7 @@ def _loop(src, t, out: Path, auto, start_box, writer, view) -> Summary:
                         result = t.init(frame, start_box)
                     else:
                         result = t.update(frame)
-                        if result.lost and auto is not None:
+                        if result.lost and auto is not None and not t.recovers:
                             auto.reset()
                             waiting = True
                     spent += time.perf_counter() - c0

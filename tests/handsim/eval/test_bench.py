@@ -60,7 +60,7 @@ def test_a_killed_run_resumes_and_ends_with_the_same_results(suite, tmp_path):
     full = bench(str(suite), TRACKERS, jobs=1, out=tmp_path / "full")
     out = tmp_path / "killed"
     cmd = [sys.executable, "-m", "handsim.cli", "bench", "--suite", str(suite), "--jobs", "1",
-           "--out", str(out)]
+           "--trackers", ",".join(TRACKERS), "--out", str(out)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     _wait_for_runs(out)
     proc.send_signal(signal.SIGKILL)
@@ -115,7 +115,8 @@ def test_ctrl_c_stops_a_parallel_bench_at_once_and_keeps_what_finished(suite, tm
     _long_suite(suite)
     out = tmp_path / "interrupted"
     proc = interruptible([sys.executable, "-m", "handsim.cli", "bench", "--suite", str(suite),
-                          "--jobs", "2", "--out", str(out)], stdout=subprocess.PIPE,
+                          "--jobs", "2", "--trackers", ",".join(TRACKERS), "--out", str(out)],
+                         stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)
     _wait_for_runs(out)
     sent = time.monotonic()

@@ -45,7 +45,9 @@ def _first_box(truth: Path) -> str:
 
 def test_tracking_a_rendered_video_file_writes_a_row_per_frame(rendered, tmp_path, capsys):
     out = tmp_path / "traj.csv"
-    assert main(["track", "--source", str(rendered / "a.mp4"), "--init",
+    # HTFOA: its output is the flock's mean, which this row-by-row check compares with the
+    # true centroid (the guided flock's median sits toward the wrist, see tracker.guided).
+    assert main(["track", "--source", str(rendered / "a.mp4"), "--tracker", "htfoa", "--init",
                  _first_box(rendered / "a.csv"), "--out", str(out), "--video",
                  str(tmp_path / "ann.mp4")]) == 0
     printed = capsys.readouterr().out

@@ -1,0 +1,97 @@
+"""The guided flock: the default tracker; per-frame loss and re-detection; straggler groups;
+fast motion; colour that follows the light; a second hand passing."""
+
+from __future__ import annotations
+
+import numpy as np
+
+import tracker
+from tracker.api import Tracker
+
+
+def _run(synthetic, path, skins=None, other=None, **params):
+    """Results and true centres along ``path``; ``skins`` a colour per frame, ``other`` a
+    second hand's path (drawn behind the tracked one)."""
+    t = tracker.make("guided", **params)
+    out = []
+    for k, c in enumerate(path):
+        frame, mask = synthetic.frame(*c, skin=None if skins is None else skins[k])
+        if other is not None:
+            second, second_mask = synthetic.frame(*other[k])
+            behind = second_mask & ~mask
+            frame[behind] = second[behind]
+        if k == 0:
+            t.init(frame, synthetic.box(mask))
+            continue
+        r = t.update(frame)
+        ys, xs = np.nonzero(mask)
+        out.append((r, np.array([xs.mean(), ys.mean()]) if len(xs) else None, mask))
+    return out
+
+
+def _on_hand(r, mask) -> bool:
+    x, y = (int(round(v)) for v in r.centroid)
+    return 0 <= x < mask.shape[1] and 0 <= y < mask.shape[0] and bool(mask[y, x])
+
+
+def test_guided_is_the_default_tracker_and_first_in_the_bench():
+    assert tracker.DEFAULT == "guided" == tracker.BENCH[0]
+    assert tracker.BENCH[1:] == tracker.PUBLISHED
+    assert isinstance(tracker.make(tracker.DEFAULT), Tracker)
+
+
+def test_lost_is_per_frame_and_the_hand_is_found_again_where_it_comes_back(synthetic):
+    out_left = [(200 - 10 * k, 300) for k in range(30)]       # leaves by the left edge
+    away = [(-200, 300)] * 20                                  # out of view
+    back = [(500 - 4 * k, 200) for k in range(40)]             # enters elsewhere, moving
+    results = _run(synthetic, out_left + away + back)
+    lost = [r.lost for r, _, _ in results]
+    assert not any(lost[:10])                          # not lost while fully in view
+    assert all(lost[32:48])                             # lost while the hand is away
+    found = next(k for k in range(49, len(results)) if not lost[k])
+    assert found <= 49 + 5                              # found within a few frames of its return
+    assert all(_on_hand(r, m) and not r.lost for r, _, m in results[found + 1:])
+
+
+def test_a_group_caught_on_a_still_face_does_not_drag_the_output(synthetic):
+    from tests.tracker.test_trackers import DISTRACTOR, START_BOX  # the HTFOA split clip
+
+    t = tracker.make("guided")
+    frame, _ = synthetic.frame(260, 240, DISTRACTOR)
+    t.init(frame, START_BOX)
+    for k in range(1, 60):
+        frame, mask = synthetic.frame(260 - 4 * k, 240, DISTRACTOR)
+        r = t.update(frame)
+        if k >= 10:
+            assert _on_hand(r, mask), k
+    assert (r.points[:, 0] < DISTRACTOR[0]).mean() > 0.9   # the caught features re-seeded
+
+
+def test_fast_motion_is_followed(synthetic):
+    # Up to 30 px a frame (a third of the hand's width) and back: LK starts at the predicted
+    # displacement.
+    path, x = [], 100.0
+    for k in range(60):
+        x += 30 * np.sin(np.pi * k / 30) ** 2 * (1 if k < 30 else -1)
+        path.append((x, 260))
+    results = _run(synthetic, path)
+    assert all(_on_hand(r, m) and not r.lost for r, _, m in results)
+
+
+def test_the_colour_model_follows_a_white_balance_drift(synthetic):
+    # The skin drifts from pink to yellow-green over 120 frames; the hand moves slowly.
+    start, end = np.array([205, 150, 120.0]), np.array([160, 175, 80.0])
+    skins = [start + (end - start) * min(k / 120, 1) for k in range(160)]
+    path = [(220 + 150 * np.sin(k / 25), 260) for k in range(160)]
+    adaptive = _run(synthetic, path, skins)
+    assert all(_on_hand(r, m) for r, _, m in adaptive)
+    frozen = _run(synthetic, path, skins, learn_rate=0.0)
+    assert sum(_on_hand(r, m) and not r.lost for r, _, m in frozen) < len(frozen)
+
+
+def test_a_second_hand_passing_does_not_take_the_track(synthetic):
+    tracked = [(200 + 0.5 * k, 300) for k in range(80)]
+    passing = [(560 - 9 * k, 175) for k in range(80)]          # crosses just above it
+    results = _run(synthetic, tracked, other=passing)
+    assert all(_on_hand(r, m) for r, _, m in results)
+

@@ -1,0 +1,92 @@
+"""The colour-and-motion likelihood map and what is read from it; placement; particles."""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from tracker import colour, flock, likelihood, particles
+
+
+def test_still_skin_counts_the_floor_moving_skin_all_of_it():
+    skin = np.ones((20, 40), np.float32)
+    prev = np.zeros((20, 40), np.uint8)
+    gray = prev.copy()
+    gray[:, 30:] = 100  # the right part changed
+    L = likelihood.skin_motion(skin, gray, prev, threshold=12, floor=0.5)
+    assert L[10, 5] == 0.5 and L[10, 35] == 1.0
+
+
+@settings(max_examples=40, deadline=None)
+@given(cx=st.floats(-10, 60), cy=st.floats(-10, 40), w=st.integers(1, 30), h=st.integers(1, 30))
+def test_window_means_are_the_mean_of_the_clipped_window(cx, cy, w, h):
+    L = np.random.default_rng(0).random((30, 50)).astype(np.float32)
+    got = likelihood.window_means(cv2.integral(L, sdepth=cv2.CV_64F), np.array([[cx, cy]]),
+                                  np.array([w, h]))[0]
+    x0, x1 = (int(np.clip(np.round(v), 0, 50)) for v in (cx - w / 2, cx + w / 2))
+    y0, y1 = (int(np.clip(np.round(v), 0, 30)) for v in (cy - h / 2, cy + h / 2))
+    want = L[y0:y1, x0:x1].mean() if x1 > x0 and y1 > y0 else 0.0
+    assert abs(got - want) < 1e-5
+
+
+def test_blobs_are_found_with_their_centre_area_and_mean():
+    L = np.zeros((60, 80), np.float32)
+    L[10:20, 10:30] = 0.8   # 200 px
+    L[40:50, 60:65] = 0.4   # 50 px
+    centres, areas, means = likelihood.blobs(L, 0.3)
+    order = np.argsort(-areas)
+    assert areas[order].tolist() == [200, 50]
+    assert np.allclose(centres[order[0]], (19.5, 14.5)) and np.allclose(means[order], [0.8, 0.4])
+
+
+def test_blob_scores_prefer_a_hand_sized_blob_near_the_last_position():
+    centres = np.array([[10.0, 10.0], [100.0, 10.0], [12.0, 12.0], [14.0, 10.0]])
+    areas = np.array([100.0, 100.0, 3.0, 5000.0])  # hand, hand far away, a speck, a wall
+    scores = likelihood.blob_scores(centres, areas, np.full(4, 0.7), near=(10, 10), area=100,
+                                    gate=30)
+    assert np.argmax(scores) == 0 and scores[1] < scores[0] / 10
+    assert scores[2] == 0 and scores[3] == 0
+
+
+def test_every_is_the_strided_slice():
+    a = np.random.default_rng(0).integers(0, 255, (241, 333, 3), np.uint8)
+    for s in (1, 2, 4):
+        e = likelihood.every(a, s)
+        h, w = e.shape[:2]
+        assert np.array_equal(e, a[: h * s: s, : w * s: s]) and (h, w) == (241 // s, 333 // s)
+
+
+def test_place_many_lands_on_skin_inside_the_box():
+    skin = np.zeros((100, 100))
+    skin[40:60, 50:70] = 1.0
+
+    def prob(c):
+        return skin[c[:, 1].astype(int), c[:, 0].astype(int)]
+
+    pts = flock.place_many(30, np.array([60.0, 50.0]), (40, 40), prob,
+                           np.random.default_rng(0), (100, 100))
+    assert pts.shape == (30, 2) and (prob(pts) == 1).mean() > 0.9
+    assert (np.abs(pts - (60, 50)) <= 20).all()
+
+
+def test_the_colour_model_learns_from_the_pixels_around_the_points_only():
+    frame = np.zeros((200, 200, 3), np.uint8)
+    frame[:, :100] = (200, 120, 90)   # skin on the left
+    frame[:, 100:] = (90, 200, 120)   # green on the right
+    left = np.array([[50.0, 100.0], [60.0, 110.0]])
+    model = colour.learn_hue_sat_at(frame, left, 2, (30, 80, 140, 60))
+    probs = model.prob_at(frame, np.array([[20.0, 20.0], [180.0, 20.0]]))
+    assert probs[0] > 0.5 and probs[1] < 0.5
+    other = colour.learn_hue_sat_at(frame, left + (100, 0), 2, (130, 80, 60, 60))
+    assert np.array_equal(colour.blend(model, other, 0.0).hist, model.hist)
+    assert np.allclose(colour.blend(model, other, 1.0).hist, other.hist)
+
+
+def test_particle_weights_and_drift():
+    w = particles.weights(np.array([0.2, 0.8, 0.8]), 12.0)
+    assert np.isclose(w.sum(), 1) and w[1] == w[2] > w[0]
+    pos, vel = particles.drift(np.zeros((3, 2)), np.ones((3, 2)), 0.0, 0.0, 0.5,
+                               np.random.default_rng(0))
+    assert np.array_equal(pos, np.ones((3, 2))) and np.array_equal(vel, np.full((3, 2), 0.5))

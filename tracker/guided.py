@@ -1,0 +1,339 @@
+"""The guided flock: HTFOA's KLT flock, cut into k sub-flocks, guided by a colour-and-motion
+particle filter, and able to find the hand again after a loss. The project's own tracker.
+
+The paper's conclusion names what HTFOA lacks: more than two sub-flocks, luminance changes, two
+hands. On real footage flocks hold slow motion and lose fast motion, where blur and distance
+beat KLT; MSEPF holds fast motion and loses slow scenes, where its colour window slides onto a
+face. Each frame here:
+
+1. **Flock** (HTFOA / FoF): pyramidal LK on every feature, started at the motion predicted
+   from the output's velocity (so motion beyond the pyramid's reach is followed when it is
+   steady); lost features re-seeded as HandVu does; collisions moved to skin pixels; features
+   kept within the box around the output (HandVu's centring).
+2. **k sub-flocks** (:mod:`tracker.subflock`): the flock is cut where its features are further
+   apart than a link length; each group is scored by its size, its likelihood and its distance
+   from the predicted position; the output is the best group's median. Groups far from it
+   (features caught on the face, hair or background) are re-seeded on the hand.
+3. **Likelihood layer** (MSEPF's strength, :mod:`tracker.likelihood`): particles with
+   constant-velocity dynamics, mean-shifted on L = skin x motion around the prediction, at half
+   resolution. When the flock stops while the hand moved fast (caught on what it crossed), or
+   too few features survive, the particles lead and the flock is re-seeded there; otherwise the
+   flock, more precise, leads and stray particles are brought back to it.
+4. **Re-detection**: when neither the flock nor the particles see skin (mean L under
+   ``lost_below``), the frame is ``lost`` and, from the next frame, skin blobs of the hand's size
+   are searched: near the last position for ``near_frames`` frames, then in the whole frame.
+   ``lost`` is per frame: ``update`` goes on, and the track resumes where the hand is found.
+5. **Colour that follows the light**: every ``learn_every`` frames in which flock and particles
+   agree, the hue-saturation model is blended (``learn_rate``) with one learnt from the pixels
+   around the hand group's features only: it follows the light without learning the face.
+
+Two hands: the particles lead only from a stuck or lost flock (a second, moving hand beside a
+still tracked one has the likelier window). One parameter set for all suites and clips; each
+value below says where it comes from. Known weakness: the median sits where features are
+densest (the palm), and a bare forearm is skin too: the output can sit 15-30 px from the hand's
+centroid toward the wrist.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from tracker import colour, flock, klt, likelihood, particles, subflock
+from tracker.api import Tracker, TrackResult, box_around
+from tracker.params import check, rng_field
+
+
+@dataclass(frozen=True)
+class GuidedParams:
+    """Defaults: HandVu's for the flock, MSEPF's for the particles, the rest argued here."""
+
+    n_features: int = rng_field(4, 1000, 50, "features in the flock (HandVu)")
+    min_features: int = rng_field(1, 1000, 15, "fewer LK survivors: the flock is re-seeded "
+                                  "where the particles are (HandVu's loss limit)")
+    xi_col: float = rng_field(0.0, 100.0, 3.0, "[px] collision distance (HandVu)")
+    lk_win: int = rng_field(5, 101, 23, "[px] LK window side (HandVu)")
+    lk_levels: int = rng_field(0, 6, 3, "LK pyramid levels (HandVu)")
+    lk_max_error: float = rng_field(1.0, 255.0, 50.0, "cv2 mean abs. patch error (HandVu)")
+    link_factor: float = rng_field(0.01, 10.0, 0.15, "sub-flock link = this x (w + h): a "
+                                   "finger's width, so a hand stays one group")
+    keep_factor: float = rng_field(0.0, 10.0, 0.25, "groups whose centre lies further than this "
+                                   "x (w + h) from the hand group's are re-seeded (xi_nby)")
+    gate_factor: float = rng_field(0.01, 10.0, 0.5, "prediction gate = this x (w + h): a hand "
+                                   "moves less than its size between frames")
+    n_particles: int = rng_field(1, 100000, 64, "particles of the likelihood layer")
+    mean_shift_iterations: int = rng_field(0, 50, 3, "mean-shift steps per particle (MSEPF)")
+    position_noise: float = rng_field(0.0, 5.0, 0.15, "centre noise x (w + h) / 2 (MSEPF)")
+    velocity_noise: float = rng_field(0.0, 5.0, 0.05, "velocity noise x (w + h) / 2 (MSEPF)")
+    velocity_damping: float = rng_field(0.0, 1.0, 0.7, "velocity kept per frame (MSEPF)")
+    motion_floor: float = rng_field(0.0, 1.0, 0.5, "weight of still skin pixels (MSEPF)")
+    motion_threshold: float = rng_field(0.0, 255.0, 12.0, "grey change that is motion (MSEPF)")
+    likelihood_sharpness: float = rng_field(0.0, 1000.0, 12.0, "lambda of the weights (MSEPF)")
+    map_scale: int = rng_field(1, 8, 2, "likelihood map on every map_scale-th pixel: a hand "
+                               "is tens of px wide, half resolution loses nothing of it")
+    search_factor: float = rng_field(1.0, 10.0, 2.0, "likelihood map covers the prediction "
+                                     "+/- this x the box, and every particle's window")
+    flock_margin: float = rng_field(0.0, 1.0, 1.0, "the particles lead where their window's "
+                                    "mean L beats the flock's by this; 1: only when the flock "
+                                    "is stuck or lost (a second, moving hand beside a still "
+                                    "tracked one has the likelier window)")
+    stuck_margin: float = rng_field(0.0, 1.0, 0.02, "... and by this when the flock is stuck")
+    fast_factor: float = rng_field(0.0, 10.0, 0.25, "a flock is stuck when it moves less than "
+                                   "a quarter of the output's velocity, and that is more than "
+                                   "this x (w + h) / 2 a frame")
+    velocity_smoothing: float = rng_field(0.0, 0.99, 0.5, "share of the old velocity kept "
+                                          "when the output moves")
+    lost_below: float = rng_field(0.0, 1.0, 0.08, "lost when the best window's mean L is "
+                                  "less (MSEPF)")
+    blob_threshold: float = rng_field(0.0, 1.0, 0.25, "re-detection: skin blobs where L is "
+                                      "above this (half a still skin pixel's)")
+    found_above: float = rng_field(0.0, 1.0, 0.15, "re-detection: a blob this likely is taken")
+    near_frames: int = rng_field(0, 10000, 15, "re-detection searches near the last position "
+                                 "this many frames (half a second) before the whole frame")
+    learn_every: int = rng_field(1, 10000, 5, "[frames] colour update interval")
+    learn_rate: float = rng_field(0.0, 1.0, 0.1, "weight of the new colour model in a blend")
+    seed: int = rng_field(0, 2**32 - 1, 0, "seed of the particles and re-seeding")
+
+    def __post_init__(self) -> None:
+        check(self)
+        if self.min_features > self.n_features:
+            raise ValueError(f"{type(self).__name__}.min_features must be <= n_features "
+                             f"({self.n_features}), got {self.min_features}")
+
+
+class Guided(Tracker):
+    """The guided flock. See the module docstring."""
+
+    name = "guided"
+    recovers = True
+
+    def __init__(self, params: GuidedParams | None = None) -> None:
+        super().__init__()
+        self.p = params or GuidedParams()
+        self.lk = klt.LKSettings(win=self.p.lk_win, levels=self.p.lk_levels,
+                                 max_error=self.p.lk_max_error)
+
+    # -- start -----------------------------------------------------------------------------
+    def _init(self, frame: np.ndarray, box) -> TrackResult:
+        p = self.p
+        self.rng = np.random.default_rng(p.seed)
+        x, y, w, h = box
+        self.size = np.array([w, h], np.float64)
+        self.span = (w + h) / 2
+        self.model = colour.learn_hue_sat(frame, box)
+        self.gray = cv2.cvtColor(frame, cv2.COLOR_RGB2GRAY)
+        self.frames = self.frames_lost = 0
+        self._found(frame, np.array([x + w / 2, y + h / 2]))
+        return self._result(False)
+
+    def _found(self, frame: np.ndarray, centre: np.ndarray) -> None:
+        """(Re)start flock and particles on the hand at ``centre``."""
+        self.out = np.asarray(centre, np.float64).copy()
+        self.vel = np.zeros(2)
+        self.pos = np.tile(self.out, (self.p.n_particles, 1))
+        self.pvel = np.zeros_like(self.pos)
+        self.points = self._seed(frame, self.out)
+        self.groups = np.zeros(len(self.points), np.int8)
+        self.lost = False
+
+    def _seed(self, frame: np.ndarray, centre: np.ndarray) -> np.ndarray:
+        """n features around ``centre``: the box's corners on skin, best first, then random
+        skin pixels (FoF's start, on the hue-saturation model)."""
+        x, y, w, h = box_around(centre, *self.size)
+        H, W = frame.shape[:2]
+        x0, y0 = int(np.clip(x, 0, W - 1)), int(np.clip(y, 0, H - 1))
+        x1, y1 = int(np.clip(np.ceil(x + w), x0 + 1, W)), int(np.clip(np.ceil(y + h), y0 + 1, H))
+        corners = klt.corners_in_box(self.gray, (x0, y0, x1, y1), 3 * self.p.n_features)
+        prob = self.model.prob_at(frame, corners) if len(corners) else np.zeros(0)
+        order = np.argsort(-prob, kind="stable")
+        keep = corners[order[prob[order] >= flock.PLACE_MIN_PROB]][: self.p.n_features]
+        fill = flock.place_many(self.p.n_features - len(keep), centre, tuple(self.size),
+                                lambda c: self.model.prob_at(frame, c), self.rng, (H, W))
+        pts = np.concatenate([keep.reshape(-1, 2), fill]).astype(np.float32)
+        return klt.refine(self.gray, pts)
+
+    # -- per frame -------------------------------------------------------------------------
+    def _update(self, frame: np.ndarray) -> TrackResult:
+        prev, self.gray = self.gray, cv2.cvtColor(frame, cv2.COLOR_RGB2GRAY)
+        self.frames += 1
+        if self.lost:
+            return self._redetect(frame, prev)
+        predicted = self.out + self.vel
+        L, origin = self._map(frame, prev, predicted)
+        integral = cv2.integral(L, sdepth=cv2.CV_64F)
+        pf_centre = self._particles(L, origin)
+        pts, ok = self._klt(prev, predicted)
+        fl = self._flock_estimate(pts, ok, integral, origin, predicted)
+        # Both candidates judged alike: the mean L of a box-sized window at each.
+        window = self.size / self.p.map_scale
+        at = np.stack([pf_centre, pf_centre if fl is None else fl[0]])
+        pf_rho, flock_rho = likelihood.window_means(integral, self._to_map(at, origin), window)
+        # The flock, more precise, leads unless the particles are clearly likelier; but a
+        # flock that stopped while the hand was moving fast is caught on something (the face
+        # it just crossed): then the likelier leads.
+        stuck = fl is not None and subflock.stuck(fl[0] - self.out, self.vel,
+                                                   self.p.fast_factor * self.span)
+        margin = self.p.stuck_margin if stuck else self.p.flock_margin
+        if fl is not None and flock_rho + margin >= pf_rho:
+            out, pts, labels, hand, centres = fl
+            best = max(flock_rho, pf_rho)
+            strays = (labels < 0) | subflock.strays_of(labels, hand, centres,
+                                                       self.p.keep_factor * 2 * self.span)
+            groups = np.where(strays | (labels == hand), 0, 1 + labels)
+            on_hand = pts[labels == hand]
+            self._recall_particles(out)
+        else:
+            out, best, pts = pf_centre, pf_rho, self.points
+            strays = np.ones(len(pts), bool)
+            groups, on_hand = np.zeros(len(pts), np.intp), pts[:0]
+        if best < self.p.lost_below:
+            self.lost = True
+            self.frames_lost = 0
+            return self._result(True)
+        self.points = self._maintain(frame, pts, strays, out)
+        self.groups = np.minimum(groups, np.iinfo(np.int8).max).astype(np.int8)
+        if np.hypot(*(pf_centre - out)) < self.span / 2:  # flock and particles agree
+            self._learn(frame, on_hand, out)
+        self._moved_to(out)
+        return self._result(False)
+
+    def _map(self, frame: np.ndarray, prev: np.ndarray, predicted: np.ndarray
+             ) -> tuple[np.ndarray, np.ndarray]:
+        """L on a region around the prediction and the particles, every map_scale-th pixel;
+        and its origin [frame px]."""
+        H, W = frame.shape[:2]
+        s = self.p.map_scale
+        reach = self.p.search_factor * self.size
+        lo = np.minimum(predicted - reach, self.pos.min(0) - self.size)
+        hi = np.maximum(predicted + reach, self.pos.max(0) + self.size)
+        # Bound the region (and the cost) when particles scatter: 2 x the search around the
+        # prediction at most.
+        lo = np.maximum(lo, predicted - 2 * reach)
+        hi = np.minimum(hi, predicted + 2 * reach)
+        x0, y0 = np.clip(np.floor(lo), 0, (W - s, H - s)).astype(int)
+        x1, y1 = np.clip(np.ceil(hi), (x0 + s, y0 + s), (W, H)).astype(int)
+        return self._likelihood(frame, prev, (x0, y0, x1, y1)), np.array([x0, y0], np.float64)
+
+    def _likelihood(self, frame: np.ndarray, prev: np.ndarray, region) -> np.ndarray:
+        x0, y0, x1, y1 = region
+        s = self.p.map_scale
+        rgb, gray, before = (likelihood.every(im[y0:y1, x0:x1], s)
+                             for im in (frame, self.gray, prev))
+        skin = self.model.backproject(rgb).astype(np.float32) / 255.0
+        return likelihood.skin_motion(skin, gray, before, self.p.motion_threshold,
+                                      self.p.motion_floor)
+
+    def _to_map(self, xy: np.ndarray, origin: np.ndarray) -> np.ndarray:
+        return (np.asarray(xy, np.float64).reshape(-1, 2) - origin) / self.p.map_scale
+
+    def _particles(self, L: np.ndarray, origin: np.ndarray) -> np.ndarray:
+        """One MSEPF step on the map: drift, mean shift, weights, resampling. Returns the
+        weighted mean [frame px]."""
+        p, s = self.p, self.p.map_scale
+        before = self.pos.copy()
+        self.pos, self.pvel = particles.drift(self.pos, self.pvel, p.position_noise * self.span,
+                                              p.velocity_noise * self.span, p.velocity_damping,
+                                              self.rng)
+        window = np.tile(self.size / s, (len(self.pos), 1))
+        local, rho = likelihood.mean_shift(L, self._to_map(self.pos, origin), window,
+                                           p.mean_shift_iterations)
+        self.pos = local * s + origin
+        self.pvel = self.pos - before
+        w = particles.weights(rho, p.likelihood_sharpness)
+        estimate = w @ self.pos
+        keep = particles.systematic_resample(w, self.rng)
+        self.pos, self.pvel = self.pos[keep], self.pvel[keep]
+        return estimate
+
+    def _klt(self, prev: np.ndarray, predicted: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        search = box_around(predicted, *(2 * self.size))
+        x0, y0, x1, y1 = klt.roi(self.points, search, self.lk.win, self.gray.shape)
+        return klt.track(prev[y0:y1, x0:x1], self.gray[y0:y1, x0:x1], self.points, (x0, y0),
+                         self.lk, guess=self.vel)
+
+    def _flock_estimate(self, pts: np.ndarray, ok: np.ndarray, integral: np.ndarray,
+                        origin: np.ndarray, predicted: np.ndarray):
+        """(hand group's median, points, labels, hand group, group medians), or None when
+        too few features survive LK."""
+        if ok.sum() < self.p.min_features:
+            return None
+        pts = flock.reseed_lost(pts, ok).astype(np.float64)
+        alive = pts[: int(ok.sum())]
+        labels = subflock.clusters(flock.distances(alive), self.p.link_factor * 2 * self.span)
+        centres = subflock.group_centres(alive, labels)
+        lik = likelihood.window_means(integral, self._to_map(centres, origin),
+                                      self.size / (2 * self.p.map_scale))
+        scores = subflock.group_scores(np.bincount(labels), lik, centres, predicted,
+                                       self.p.gate_factor * 2 * self.span)
+        hand = subflock.hand_group(scores)
+        # The copies that fill the lost slots belong to no group yet: they are re-seeded.
+        labels = np.concatenate([labels, np.full(len(pts) - len(alive), -1)])
+        return centres[hand], pts, labels, hand, centres
+
+    def _maintain(self, frame: np.ndarray, pts: np.ndarray, strays: np.ndarray,
+                  out: np.ndarray) -> np.ndarray:
+        """Re-seed strays (and lost slots) on skin around the output, relocate collisions,
+        keep the flock within the box around the output."""
+        H, W = frame.shape[:2]
+        pts = np.asarray(pts, np.float64).copy()
+
+        prob = lambda c: self.model.prob_at(frame, c)  # noqa: E731
+        if strays.any():
+            pts[strays] = flock.place_many(int(strays.sum()), out, tuple(self.size), prob,
+                                           self.rng, (H, W))
+        hit = flock.colliding(flock.distances(pts), self.p.xi_col)
+        if len(hit):
+            pts[hit] = flock.place_many(len(hit), out, tuple(self.size), prob, self.rng, (H, W))
+        pts = flock.centre_in_box(pts, out, tuple(self.size / 2))
+        return np.clip(pts, 0, (W - 1, H - 1)).astype(np.float32)
+
+    def _recall_particles(self, out: np.ndarray) -> None:
+        """Particles further than the gate from the output (the flock's) are brought back."""
+        far = np.hypot(*(self.pos - out).T) > self.p.gate_factor * 2 * self.span
+        self.pos[far] = out
+        self.pvel[far] = self.vel
+
+    def _learn(self, frame: np.ndarray, on_hand: np.ndarray, out: np.ndarray) -> None:
+        """Blend in the colour of the pixels around the hand group's KLT-tracked features."""
+        if self.frames % self.p.learn_every or len(on_hand) < self.p.min_features:
+            return
+        new = colour.learn_hue_sat_at(frame, on_hand, 2, box_around(out, *self.size))
+        self.model = colour.blend(self.model, new, self.p.learn_rate)
+
+    def _moved_to(self, out: np.ndarray) -> None:
+        a = self.p.velocity_smoothing
+        self.vel = a * self.vel + (1 - a) * (out - self.out)
+        self.out = np.asarray(out, np.float64).copy()
+
+    # -- after a loss ------------------------------------------------------------------------
+    def _redetect(self, frame: np.ndarray, prev: np.ndarray) -> TrackResult:
+        """Skin blobs of the hand's size: near the last position first, then anywhere."""
+        H, W = frame.shape[:2]
+        self.frames_lost += 1
+        if self.frames_lost <= self.p.near_frames:
+            lo = np.clip(np.floor(self.out - 3 * self.size), 0, (W - 1, H - 1)).astype(int)
+            hi = np.clip(np.ceil(self.out + 3 * self.size), lo + 1, (W, H)).astype(int)
+            region, gate = (*lo, *hi), 2 * self.span
+        else:
+            region, gate = (0, 0, W, H), float(max(W, H))
+        L = self._likelihood(frame, prev, region)
+        s = self.p.map_scale
+        centres, areas, means = likelihood.blobs(L, self.p.blob_threshold)
+        if len(centres):
+            centres = centres * s + (region[0], region[1])
+            area = float(np.prod(self.size)) * np.pi / 4 / s**2  # the box's inscribed ellipse
+            scores = likelihood.blob_scores(centres, areas, means, self.out, area, gate)
+            best = int(np.argmax(scores))
+            if scores[best] >= self.p.found_above:
+                self._found(frame, centres[best])
+                return self._result(False)
+        return self._result(True)
+
+    def _result(self, lost: bool) -> TrackResult:
+        c = self.out
+        return TrackResult((float(c[0]), float(c[1])), box_around(c, *self.size),
+                           np.asarray(self.points, np.float32).copy(),
+                           np.asarray(self.groups, np.int8).copy(), lost)
+

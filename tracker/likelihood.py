@@ -1,0 +1,111 @@
+"""A colour-and-motion likelihood map, and what is read from it: window means and skin blobs.
+
+L = skin x (floor + (1 - floor) x moving), as MSEPF (Shan et al. 2007) fuses its colour cue with
+frame differencing: skin that moves weighs most, still skin (a face) counts ``floor`` of it,
+anything else nothing. Pure functions on float32 maps; window sums come from integral images,
+so a window's mean costs four look-ups whatever its size.
+"""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+#: Grey-level differences are dilated by a 5 x 5 square: a moving hand's inside differs from the
+#: last frame only near its edges and texture; the dilation spreads that over the hand.
+MOTION_DILATE = np.ones((5, 5), np.uint8)
+
+
+def skin_motion(skin: np.ndarray, gray: np.ndarray, prev: np.ndarray, threshold: float,
+                floor: float) -> np.ndarray:
+    """(h, w) float32 L from a skin map in [0, 1] and two grey crops of the same region."""
+    moving = cv2.absdiff(gray, prev) > threshold
+    moving = cv2.dilate(moving.astype(np.uint8), MOTION_DILATE)
+    return skin * (floor + (1 - floor) * moving.astype(np.float32))
+
+
+def window_means(integral: np.ndarray, centres: np.ndarray, size: np.ndarray) -> np.ndarray:
+    """(P,) mean of the map in the windows of (P, 2) or (2,) ``size`` around (P, 2) ``centres``,
+    both in map pixels; ``integral`` is the map's ``cv2.integral`` (float64). Windows are
+    clipped to the map; a window wholly outside has mean 0."""
+    h, w = integral.shape[0] - 1, integral.shape[1] - 1
+    c = np.asarray(centres, np.float64).reshape(-1, 2)
+    half = np.broadcast_to(np.asarray(size, np.float64) / 2, c.shape)
+    x0 = np.clip(np.round(c[:, 0] - half[:, 0]), 0, w).astype(np.intp)
+    x1 = np.clip(np.round(c[:, 0] + half[:, 0]), 0, w).astype(np.intp)
+    y0 = np.clip(np.round(c[:, 1] - half[:, 1]), 0, h).astype(np.intp)
+    y1 = np.clip(np.round(c[:, 1] + half[:, 1]), 0, h).astype(np.intp)
+    s = integral[y1, x1] - integral[y0, x1] - integral[y1, x0] + integral[y0, x0]
+    area = (x1 - x0) * (y1 - y0)
+    return np.divide(s, area, out=np.zeros(len(c)), where=area > 0)
+
+
+def blobs(L: np.ndarray, threshold: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Connected regions where L > ``threshold``: (k, 2) centroids, (k,) areas [map px] and
+    (k,) mean L of each region (8-connectivity, OpenCV's labelling)."""
+    mask = (L > threshold).astype(np.uint8)
+    n, labels, stats, centroids = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    if n <= 1:
+        return np.zeros((0, 2)), np.zeros(0), np.zeros(0)
+    sums = np.bincount(labels.ravel(), weights=L.ravel(), minlength=n)[1:]
+    areas = stats[1:, cv2.CC_STAT_AREA].astype(np.float64)
+    return centroids[1:].astype(np.float64), areas, sums / areas
+
+
+def blob_scores(centres: np.ndarray, areas: np.ndarray, means: np.ndarray, near: np.ndarray,
+                area: float, gate: float) -> np.ndarray:
+    """(k,) how likely each blob is the lost hand: its mean likelihood, discounted by a Gaussian
+    of width ``gate`` around ``near`` (where it was last seen) and by how far its area is from
+    the hand's ``area`` (a factor 2 either way costs a factor e^-0.5). Blobs under a quarter or
+    over four times the hand's area score 0: specks of noise, a whole lit wall."""
+    ratio = np.log(np.maximum(areas, 1e-9) / area)
+    size = np.where(np.abs(ratio) <= np.log(4.0), np.exp(-0.5 * (ratio / np.log(2.0)) ** 2), 0.0)
+    d2 = ((centres - np.asarray(near, float)) ** 2).sum(axis=1)
+    return means * size * np.exp(-d2 / (2 * gate**2))
+
+
+def window_sums(integral: np.ndarray, x0: np.ndarray, y0: np.ndarray, x1: np.ndarray,
+                y1: np.ndarray) -> np.ndarray:
+    """Sums over windows [x0, x1) x [y0, y1) of the image whose ``cv2.integral`` is given."""
+    return integral[y1, x1] - integral[y0, x1] - integral[y1, x0] + integral[y0, x0]
+
+
+def mean_shift(L: np.ndarray, centres: np.ndarray, size: np.ndarray, iterations: int
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """Move (P, 2) window centres toward the centroid of L in (P, 2) windows; O(1) per step.
+
+    Returns the new centres and each window's mean of L after the last step.
+    """
+    h, w = L.shape
+    xx = np.arange(w, dtype=np.float32)[None, :]
+    yy = np.arange(h, dtype=np.float32)[:, None]
+    s, sx, sy = (cv2.integral(img, sdepth=cv2.CV_64F) for img in (L, L * xx, L * yy))
+    c = centres.astype(np.float64).copy()
+    half = size / 2.0
+
+    def corners(c):
+        x0 = np.clip(np.round(c[:, 0] - half[:, 0]), 0, w).astype(np.intp)
+        x1 = np.clip(np.round(c[:, 0] + half[:, 0]), 0, w).astype(np.intp)
+        y0 = np.clip(np.round(c[:, 1] - half[:, 1]), 0, h).astype(np.intp)
+        y1 = np.clip(np.round(c[:, 1] + half[:, 1]), 0, h).astype(np.intp)
+        return x0, y0, x1, y1
+
+    for _ in range(iterations):
+        box = corners(c)
+        m0 = window_sums(s, *box)
+        has = m0 > 1e-9
+        c[has, 0] = window_sums(sx, *box)[has] / m0[has] + 0.5
+        c[has, 1] = window_sums(sy, *box)[has] / m0[has] + 0.5
+    x0, y0, x1, y1 = corners(c)
+    area = np.maximum((x1 - x0) * (y1 - y0), 1)
+    return c, window_sums(s, x0, y0, x1, y1) / area
+
+
+def every(image: np.ndarray, s: int) -> np.ndarray:
+    """Every s-th pixel of ``image`` (``image[::s, ::s]`` cut to whole multiples of s), by
+    OpenCV's nearest-neighbour resize: several times faster than numpy's strided copy of a
+    colour crop."""
+    h, w = (image.shape[0] // s) * s, (image.shape[1] // s) * s
+    if s == 1:
+        return np.ascontiguousarray(image)
+    return cv2.resize(image[:h, :w], (w // s, h // s), interpolation=cv2.INTER_NEAREST)
