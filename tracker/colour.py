@@ -36,6 +36,14 @@ def elliptical_prior(w: int, h: int) -> np.ndarray:
     return 1.0 - r2
 
 
+def pixels_at(frame: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """(N, 3) colours of ``frame`` at (N, 2) positions (x, y), rounded and clipped to it."""
+    H, W = frame.shape[:2]
+    xi = np.clip(np.round(points[:, 0]).astype(np.intp), 0, W - 1)
+    yi = np.clip(np.round(points[:, 1]).astype(np.intp), 0, H - 1)
+    return frame[yi, xi]
+
+
 def _int_box(box, shape) -> tuple[int, int, int, int]:
     x, y, w, h = box
     H, W = shape[:2]
@@ -76,10 +84,7 @@ class LearnedColour:
 
     def prob_at(self, frame: np.ndarray, points: np.ndarray) -> np.ndarray:
         """(N,) probabilities at (N, 2) pixel positions (x, y), clipped to the frame."""
-        H, W = frame.shape[:2]
-        xi = np.clip(np.round(points[:, 0]).astype(np.intp), 0, W - 1)
-        yi = np.clip(np.round(points[:, 1]).astype(np.intp), 0, H - 1)
-        return self.prob(frame[yi, xi])
+        return self.prob(pixels_at(frame, points))
 
 
 def _histogram(pixels: np.ndarray, bins: int) -> np.ndarray:
@@ -138,10 +143,7 @@ class HueSatModel:
         frame: the back-projection of those pixels only."""
         if len(points) == 0:
             return np.zeros(0)
-        H, W = frame.shape[:2]
-        xi = np.clip(np.round(points[:, 0]).astype(np.intp), 0, W - 1)
-        yi = np.clip(np.round(points[:, 1]).astype(np.intp), 0, H - 1)
-        return self.backproject(frame[yi, xi][:, None, :]).ravel() / 255.0
+        return self.backproject(pixels_at(frame, points)[:, None, :]).ravel() / 255.0
 
 
 def _hs_hist(rgb: np.ndarray, mask: np.ndarray | None) -> np.ndarray:

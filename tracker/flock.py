@@ -104,6 +104,13 @@ def place_randomly(points: np.ndarray, index: int, centre: np.ndarray, size: tup
     return out
 
 
+def best_on_skin(candidates: np.ndarray, scores: np.ndarray, count: int) -> np.ndarray:
+    """Up to ``count`` of (M, 2) ``candidates`` scoring >= PLACE_MIN_PROB, best first (ties in
+    their order): HandVu's choice of start features among the box's corners."""
+    order = np.argsort(-np.asarray(scores), kind="stable")
+    return candidates[order[np.asarray(scores)[order] >= PLACE_MIN_PROB]][:count]
+
+
 def place_many(count: int, centre: np.ndarray, size: tuple[float, float],
                prob: Callable[[np.ndarray], np.ndarray], rng: np.random.Generator,
                shape: tuple[int, int]) -> np.ndarray:

@@ -21,7 +21,7 @@ import numpy as np
 
 from tracker import colour, flock, klt
 from tracker.api import Tracker, TrackResult, box_around
-from tracker.params import check, rng_field
+from tracker.params import check, check_at_most, rng_field
 
 
 @dataclass(frozen=True)
@@ -41,9 +41,7 @@ class FoFParams:
 
     def __post_init__(self) -> None:
         check(self)
-        if self.min_features > self.n_features:
-            raise ValueError(f"{type(self).__name__}.min_features must be <= n_features "
-                             f"({self.n_features}), got {self.min_features}")
+        check_at_most(self, "min_features", "n_features")
 
 
 class FlockTracker(Tracker):
@@ -73,8 +71,7 @@ class FlockTracker(Tracker):
             return self.colour.prob_at(frame, pts) * prior[px[:, 1], px[:, 0]]
 
         s = score(corners) if len(corners) else np.zeros(0)
-        order = np.argsort(-s, kind="stable")
-        keep = corners[order[s[order] >= flock.PLACE_MIN_PROB]][: p.n_features]
+        keep = flock.best_on_skin(corners, s, p.n_features)
         points = self._fill(keep, score, (x0, y0, x1, y1), frame.shape[:2])
         self.points = klt.refine(gray, points)
         self._init_groups()

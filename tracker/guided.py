@@ -43,7 +43,7 @@ import numpy as np
 
 from tracker import colour, flock, klt, likelihood, particles, subflock
 from tracker.api import Tracker, TrackResult, box_around
-from tracker.params import check, rng_field
+from tracker.params import check, check_at_most, rng_field
 
 
 @dataclass(frozen=True)
@@ -98,9 +98,7 @@ class GuidedParams:
 
     def __post_init__(self) -> None:
         check(self)
-        if self.min_features > self.n_features:
-            raise ValueError(f"{type(self).__name__}.min_features must be <= n_features "
-                             f"({self.n_features}), got {self.min_features}")
+        check_at_most(self, "min_features", "n_features")
 
 
 class Guided(Tracker):
@@ -146,9 +144,8 @@ class Guided(Tracker):
         x0, y0 = int(np.clip(x, 0, W - 1)), int(np.clip(y, 0, H - 1))
         x1, y1 = int(np.clip(np.ceil(x + w), x0 + 1, W)), int(np.clip(np.ceil(y + h), y0 + 1, H))
         corners = klt.corners_in_box(self.gray, (x0, y0, x1, y1), 3 * self.p.n_features)
-        prob = self.model.prob_at(frame, corners) if len(corners) else np.zeros(0)
-        order = np.argsort(-prob, kind="stable")
-        keep = corners[order[prob[order] >= flock.PLACE_MIN_PROB]][: self.p.n_features]
+        keep = flock.best_on_skin(corners, self.model.prob_at(frame, corners),
+                                  self.p.n_features)
         fill = flock.place_many(self.p.n_features - len(keep), centre, tuple(self.size),
                                 lambda c: self.model.prob_at(frame, c), self.rng, (H, W))
         pts = np.concatenate([keep.reshape(-1, 2), fill]).astype(np.float32)

@@ -28,16 +28,12 @@ def window_means(integral: np.ndarray, centres: np.ndarray, size: np.ndarray) ->
     """(P,) mean of the map in the windows of (P, 2) or (2,) ``size`` around (P, 2) ``centres``,
     both in map pixels; ``integral`` is the map's ``cv2.integral`` (float64). Windows are
     clipped to the map; a window wholly outside has mean 0."""
-    h, w = integral.shape[0] - 1, integral.shape[1] - 1
     c = np.asarray(centres, np.float64).reshape(-1, 2)
     half = np.broadcast_to(np.asarray(size, np.float64) / 2, c.shape)
-    x0 = np.clip(np.round(c[:, 0] - half[:, 0]), 0, w).astype(np.intp)
-    x1 = np.clip(np.round(c[:, 0] + half[:, 0]), 0, w).astype(np.intp)
-    y0 = np.clip(np.round(c[:, 1] - half[:, 1]), 0, h).astype(np.intp)
-    y1 = np.clip(np.round(c[:, 1] + half[:, 1]), 0, h).astype(np.intp)
-    s = integral[y1, x1] - integral[y0, x1] - integral[y1, x0] + integral[y0, x0]
+    x0, y0, x1, y1 = window_corners(c, half, integral.shape[1] - 1, integral.shape[0] - 1)
     area = (x1 - x0) * (y1 - y0)
-    return np.divide(s, area, out=np.zeros(len(c)), where=area > 0)
+    return np.divide(window_sums(integral, x0, y0, x1, y1), area, out=np.zeros(len(c)),
+                     where=area > 0)
 
 
 def blobs(L: np.ndarray, threshold: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -64,6 +60,17 @@ def blob_scores(centres: np.ndarray, areas: np.ndarray, means: np.ndarray, near:
     return means * size * np.exp(-d2 / (2 * gate**2))
 
 
+def window_corners(centres: np.ndarray, half: np.ndarray, w: int, h: int
+                   ) -> tuple[np.ndarray, ...]:
+    """(x0, y0, x1, y1) int arrays of the windows (P, 2) ``centres`` +/- (P, 2) ``half``,
+    rounded and clipped to a w x h map."""
+    x0 = np.clip(np.round(centres[:, 0] - half[:, 0]), 0, w).astype(np.intp)
+    x1 = np.clip(np.round(centres[:, 0] + half[:, 0]), 0, w).astype(np.intp)
+    y0 = np.clip(np.round(centres[:, 1] - half[:, 1]), 0, h).astype(np.intp)
+    y1 = np.clip(np.round(centres[:, 1] + half[:, 1]), 0, h).astype(np.intp)
+    return x0, y0, x1, y1
+
+
 def window_sums(integral: np.ndarray, x0: np.ndarray, y0: np.ndarray, x1: np.ndarray,
                 y1: np.ndarray) -> np.ndarray:
     """Sums over windows [x0, x1) x [y0, y1) of the image whose ``cv2.integral`` is given."""
@@ -82,21 +89,13 @@ def mean_shift(L: np.ndarray, centres: np.ndarray, size: np.ndarray, iterations:
     s, sx, sy = (cv2.integral(img, sdepth=cv2.CV_64F) for img in (L, L * xx, L * yy))
     c = centres.astype(np.float64).copy()
     half = size / 2.0
-
-    def corners(c):
-        x0 = np.clip(np.round(c[:, 0] - half[:, 0]), 0, w).astype(np.intp)
-        x1 = np.clip(np.round(c[:, 0] + half[:, 0]), 0, w).astype(np.intp)
-        y0 = np.clip(np.round(c[:, 1] - half[:, 1]), 0, h).astype(np.intp)
-        y1 = np.clip(np.round(c[:, 1] + half[:, 1]), 0, h).astype(np.intp)
-        return x0, y0, x1, y1
-
     for _ in range(iterations):
-        box = corners(c)
+        box = window_corners(c, half, w, h)
         m0 = window_sums(s, *box)
         has = m0 > 1e-9
         c[has, 0] = window_sums(sx, *box)[has] / m0[has] + 0.5
         c[has, 1] = window_sums(sy, *box)[has] / m0[has] + 0.5
-    x0, y0, x1, y1 = corners(c)
+    x0, y0, x1, y1 = window_corners(c, half, w, h)
     area = np.maximum((x1 - x0) * (y1 - y0), 1)
     return c, window_sums(s, x0, y0, x1, y1) / area
 
@@ -105,7 +104,7 @@ def every(image: np.ndarray, s: int) -> np.ndarray:
     """Every s-th pixel of ``image`` (``image[::s, ::s]`` cut to whole multiples of s), by
     OpenCV's nearest-neighbour resize: several times faster than numpy's strided copy of a
     colour crop."""
-    h, w = (image.shape[0] // s) * s, (image.shape[1] // s) * s
     if s == 1:
         return np.ascontiguousarray(image)
+    h, w = (image.shape[0] // s) * s, (image.shape[1] // s) * s
     return cv2.resize(image[:h, :w], (w // s, h // s), interpolation=cv2.INTER_NEAREST)

@@ -51,6 +51,14 @@ def check(params: Any) -> None:
                              f"{', '.join(f.metadata['choices'])}; got {value!r}")
 
 
+def check_at_most(params: Any, name: str, limit: str) -> None:
+    """``ValueError`` unless field ``name`` of ``params`` is <= its field ``limit``."""
+    value, bound = getattr(params, name), getattr(params, limit)
+    if value > bound:
+        raise ValueError(f"{type(params).__name__}.{name} must be <= {limit} ({bound}), "
+                         f"got {value}")
+
+
 def build(cls: type, params: dict[str, Any]) -> Any:
     """``cls(**params)`` with unknown names reported as a ``ValueError`` listing the known ones."""
     known = {f.name for f in dataclasses.fields(cls)}

@@ -21,6 +21,7 @@ from handsim.eval.results import RESULTS
 from handsim.eval.sequence import DEFAULT_CRITERION, check_trackers, run_sequence
 from handsim.render.truth import CRITERIA
 from handsim.world.scenario import MAX_SEED, SUITES, Scenario, load_scenario, scenario_names
+from tracker.registry import BENCH
 
 
 def suite_scenarios(suite: str) -> list[str]:
@@ -118,7 +119,7 @@ def write_json(path: Path, data: dict) -> None:
 
 
 def bench(suite: str | Sequence[Scenario] = "quick",
-          trackers: Sequence[str] = ("guided", "htfoa", "fof", "msepf", "camshift"),
+          trackers: Sequence[str] = BENCH,
           jobs: int | None = None, out: Path = Path("results"), resume: bool = False,
           params: Mapping[str, dict] | None = None,
           progress: Callable[[int], None] | None = None, force: bool = False, seeds: int = 1,

@@ -19,9 +19,10 @@ from handsim.eval.masks import load_masks
 from handsim.eval.sequence import failure, is_user
 from handsim.eval.truthfile import read_truth
 from tracker.api import MIN_BOX_PX
+from tracker.registry import DEFAULT
 
 
-def score_clip(video: str, truth_path: Path, tracker_name: str = "guided",
+def score_clip(video: str, truth_path: Path, tracker_name: str = DEFAULT,
                masks_path: Path | None = None, params: dict | None = None,
                criterion: str = "hull") -> dict:
     """The bench's metrics for one tracker on one annotated clip.

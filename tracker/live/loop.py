@@ -49,7 +49,7 @@ def _row(frame: int, t_ms: float, result, waiting: bool) -> list[str]:
             f"{w:.1f}", f"{h:.1f}", str(int(result.lost)), str(len(result.points))]
 
 
-def track(source: str, out: Path, tracker: str = "guided", init: str | tuple = "auto",
+def track(source: str, out: Path, tracker: str = registry.DEFAULT, init: str | tuple = "auto",
           video: Path | None = None, view: object = None, params: dict | None = None,
           announce=print) -> Summary:
     """Run ``tracker`` on ``source``; ``view`` is a :class:`tracker.live.view.ViewServer` or None.
