@@ -124,6 +124,7 @@ def plot_table2(results: Mapping, path: Path) -> None:
     width = 0.8 / max(len(trackers), 1)
     fig, ax = plt.subplots(figsize=(11, 4.5), dpi=100)
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    first_paper = next((t for t in trackers if t in paper.TABLE2), None)
     for i, t in enumerate(trackers):
         ours = np.array([results["by_type"][t][ty] / results["frames_by_type"][ty]
                          for ty in types])
@@ -138,7 +139,7 @@ def plot_table2(results: Mapping, path: Path) -> None:
         if t in paper.TABLE2:
             theirs = [paper.TABLE2[t][ty] / paper.FRAMES[ty] for ty in types]
             ax.scatter(pos, theirs, marker="_", s=220, linewidths=2.5, color="black",
-                       zorder=3, label="paper" if i == 0 else None)
+                       zorder=3, label="paper" if t == first_paper else None)
     ax.set_xticks(x, types)
     ax.set_xlabel("video type (speed quick, posture change, short sleeves)")
     ax.set_ylabel("share of frames tracked until first loss")
