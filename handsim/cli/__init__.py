@@ -3,10 +3,12 @@
 Subcommands: ``bench`` (every tracker on a suite, scored as the paper's Table 2, optionally gated
 against a baseline), ``sweep`` (one parameter over values, the paper's Figure 3), ``track`` (a
 camera, video or folder, live), ``score`` (a tracker on an annotated clip), ``render`` (a
-scenario to video, truth CSV and contact sheet) and ``list`` (the shipped scenarios). User
+scenario to video, truth CSV and contact sheet), ``fidelity`` (the sim-to-real gap),
+``anatomy`` (hand proportions from landmark files, beside the rig's) and ``list`` (the shipped
+scenarios). User
 mistakes print one line and exit with status 2, without a traceback.
 
-One module per family: :mod:`~.runs` (bench, sweep), :mod:`~.clips` (render, list),
+One module per family: :mod:`~.runs` (bench, sweep), :mod:`~.clips` (render, fidelity, anatomy, list),
 :mod:`~.live` (track, score); :mod:`~.args` holds the shared argument types.
 """
 

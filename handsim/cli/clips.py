@@ -94,6 +94,31 @@ def fidelity(ns: argparse.Namespace) -> int:
     return 0
 
 
+def anatomy(ns: argparse.Namespace) -> int:
+    import json
+
+    from handsim.errors import HandsimError
+    from handsim.eval import anatomy as an
+    from handsim.world.anatomy import rig_ratios
+
+    files = [Path(f) for f in ns.landmarks]
+    for f in files:
+        if not f.is_file():
+            raise HandsimError(f"{f} is not a file; give landmark CSVs (detected,x0,y0,...)")
+    out = ns.out and outputs.output_file("--out", ns.out, (".toml",))
+    if out:
+        outputs.check_distinct({f"LANDMARKS {f}": f for f in files}, {"--out": out})
+    measured = an.pooled([an.measure_file(f) for f in files])
+    if not measured:
+        raise HandsimError("no open hand (all four fingers straight) in the landmark files")
+    rows = an.compare(measured, rig_ratios())
+    print(json.dumps({"ratios": rows}) if ns.json else an.table(rows))
+    if out:
+        with outputs.atomic(out) as tmp:
+            tmp.write_text(an.to_toml(measured, ["/".join(f.parts[-2:]) for f in files]))
+    return 0
+
+
 def _counted(stream, bar):
     for item in stream:
         bar.update(1)
@@ -120,6 +145,14 @@ def add_parsers(sub) -> None:
     f.add_argument("--json", action="store_true", help="print one JSON object")
     f.add_argument("--out", default=None, help="also write fidelity.json and fidelity.png here")
     f.set_defaults(func=fidelity)
+    an = sub.add_parser("anatomy", help="hand proportions measured from landmark files, and "
+                        "the rig's beside them")
+    an.add_argument("landmarks", nargs="+", help="landmark CSVs (MediaPipe's 21 points; images "
+                    "named in a file column are read beside the CSV for finger widths)")
+    an.add_argument("--json", action="store_true", help="print one JSON object")
+    an.add_argument("--out", default=None, help="also write the measured ratios (.toml), as "
+                    "handsim/world/anatomy.toml ships them")
+    an.set_defaults(func=anatomy)
     ls = sub.add_parser("list", help="list the shipped scenarios")
     ls.add_argument("--suite", choices=("quick", "table1", "extra"), default=None)
     ls.set_defaults(func=list_scenarios)

@@ -21,7 +21,8 @@ from handsim.render.details import SKIN_TILE, draw_details, skin_texture
 from handsim.render.fixed import SHIFT, fix
 from handsim.render.labels import ARM_SKIN, CLOTHING, HAND
 from handsim.render.shading import shade8
-from handsim.world.rig import FINGER_WIDTHS, FOREARM_WIDTHS, THUMB_WIDTH, HandPose
+from handsim.world.hand_geometry import FINGER_WIDTHS, FOREARM_WIDTHS, THUMB_WIDTH
+from handsim.world.rig import HandPose
 from handsim.world.scene import Scene
 
 #: Shading: blur of the height field as a fraction of finger width.

@@ -14,13 +14,15 @@ import numpy as np
 
 from handsim.render.fixed import SHIFT, fix
 from handsim.world.camera import Camera
-from handsim.world.rig import FINGER_WIDTHS, PALM_LEN, PALM_WIDTH, THUMB_WIDTH, HandPose
+from handsim.world.hand_geometry import FINGER_WIDTHS, PALM_LEN, THUMB_WIDTH
+from handsim.world.rig import HandPose
 
-#: Palm creases (heart, head, life lines) in palm-local fractions (along, toward the thumb).
+#: Palm creases (heart, head and life lines) in palm lengths (along, across toward the thumb),
+#: as :data:`handsim.world.rig.PALM_OUTLINE`.
 PALM_LINES = (
-    ((0.78, -0.48), (0.8, -0.2), (0.76, 0.1), (0.82, 0.3)),
-    ((0.6, 0.42), (0.64, 0.1), (0.6, -0.2), (0.55, -0.4)),
-    ((0.62, 0.44), (0.45, 0.3), (0.25, 0.22), (0.08, 0.2)),
+    ((0.76, -0.50), (0.80, -0.25), (0.82, -0.02), (0.90, 0.14)),
+    ((0.64, 0.36), (0.63, 0.10), (0.58, -0.18), (0.52, -0.40)),
+    ((0.65, 0.37), (0.48, 0.24), (0.28, 0.18), (0.08, 0.18)),
 )
 #: A distal phalanx flexed past this angle [rad] shows its nail to a palm-on camera.
 NAIL_FLEXION = 1.7
@@ -35,8 +37,7 @@ def draw_details(rgb: np.ndarray, pose: HandPose, px: dict, origin: np.ndarray, 
     axis = np.array([math.cos(pose.palm_angle), math.sin(pose.palm_angle)])
     across = np.array([-axis[1], axis[0]])
     local = np.asarray(PALM_LINES)  # (3, 4, 2): along, toward the thumb
-    world = (pose.wrist + local[..., :1] * PALM_LEN * L * axis
-             - local[..., 1:] * PALM_WIDTH * L * across)
+    world = pose.wrist + PALM_LEN * L * (local[..., :1] * axis - local[..., 1:] * across)
     lines = list(fix(camera.project(world, depth_m) - origin))
     # PIP and DIP creases: short strokes across each finger at its middle two joints.
     f = px["fingers"]  # (4, 4, 2)

@@ -32,8 +32,10 @@ _CURLED = (85.0, 100.0, 65.0)
 _STRAIGHT = (4.0, 6.0, 4.0)
 
 POSTURES: dict[str, Posture] = {
-    "open": Posture((-4, 0, 4, 9), (_STRAIGHT,) * 4, (8, 4, 4)),
-    "spread": Posture((-13, -2, 9, 20), ((0, 2, 2),) * 4, (-12, 0, 0)),
+    # Open: the spread measured between straight fingers (``handtrack anatomy``: index-middle
+    # 16.5, middle-ring 7.2, ring-little 17.2 deg); spread: wider, to the abduction limits.
+    "open": Posture((-16, 0, 7, 24), (_STRAIGHT,) * 4, (8, 4, 4)),
+    "spread": Posture((-24, -3, 12, 25), ((0, 2, 2),) * 4, (-12, 0, 0)),
     "relaxed": Posture((-3, 0, 3, 7), ((18, 32, 18), (20, 35, 20), (24, 38, 22), (28, 42, 25)),
                        (14, 12, 10)),
     "fist": Posture((0, 0, 1, 3), (_CURLED,) * 4, (48, 35, 30)),

@@ -20,23 +20,21 @@ from dataclasses import dataclass
 import numpy as np
 import pymunk
 
-#: Reference adult hand length (wrist crease to middle fingertip) [m] the ratios below refer to.
-REF_HAND_M = 0.185
-#: Segment lengths as fractions of hand length; phalanx ratios from anthropometric tables
-#: (middle finger P1:P2:P3 ~ 0.48:0.29:0.23 of 0.085 m), projected arm lengths for a seated user
-#: whose elbow comes forward (the upper arm is foreshortened to ~0.2 m).
-PALM_LEN, PALM_WIDTH = 0.54, 0.46
-FINGER_LENS = np.array([[0.21, 0.125, 0.10], [0.22, 0.135, 0.105],
-                        [0.205, 0.13, 0.10], [0.165, 0.10, 0.09]])
-FINGER_WIDTHS = np.array([0.104, 0.106, 0.100, 0.086])
-THUMB_LENS = np.array([0.24, 0.17, 0.145])
-THUMB_WIDTH = 0.125
-UPPER_ARM, FOREARM = 0.86, 1.50
-FOREARM_WIDTHS = (0.32, 0.42)  # at the wrist, at the elbow
-#: Knuckles on the palm's top edge: (fraction of palm length, fraction of width toward the thumb).
-KNUCKLES = np.array([[0.97, 0.33], [1.0, 0.11], [0.98, -0.11], [0.92, -0.33]])
-THUMB_BASE = np.array([0.16, 0.40])
-THUMB_REST_DEG = -38.0  # thumb direction at rest, relative to the palm axis (toward thumb side)
+from handsim.world.hand_geometry import (
+    FINGER_LENS,
+    FINGER_WIDTHS,
+    FOREARM,
+    FOREARM_WIDTHS,
+    KNUCKLES,
+    PALM_HALF_WIDTH,
+    PALM_LEN,
+    PALM_OUTLINE,
+    THUMB_BASE,
+    THUMB_LENS,
+    THUMB_REST_DEG,
+    THUMB_WIDTH,
+    UPPER_ARM,
+)
 
 #: Joint limits [deg] (abduction x4, MCP/PIP/DIP x4, thumb CMC/MCP/IP).
 LIMITS_DEG = (
@@ -67,6 +65,11 @@ class HandPose:
     thumb: np.ndarray  # (4, 2) base, MCP, IP, tip
     joint_angles: np.ndarray  # (N_JOINTS,) [rad]
 
+    def keypoints(self) -> np.ndarray:
+        """(21, 2) keypoints in MediaPipe's order: wrist; thumb CMC, MCP, IP, tip; then index,
+        middle, ring, little: MCP, PIP, DIP, tip."""
+        return np.vstack([self.wrist[None], self.thumb, self.fingers.reshape(-1, 2)])
+
 
 class Rig:
     """The pymunk space holding one arm and hand; :meth:`step` advances it by one frame."""
@@ -85,7 +88,8 @@ class Rig:
         # Body angles are continuous: the palm takes the driver's roll exactly and the arm's
         # angles follow from it by wrapped differences, so no spring starts a turn away.
         palm_end = np.asarray(wrist) + PALM_LEN * L * _unit(hand_angle)
-        self.palm = _segment(self.space, wrist, palm_end, PALM_WIDTH * L / 2, hand_angle)
+        self.palm = _segment(self.space, wrist, palm_end, PALM_HALF_WIDTH * PALM_LEN * L,
+                             hand_angle)
         fore = _direction(elbow, wrist)
         fore = hand_angle - _wrap(hand_angle - fore)
         self.forearm = _segment(self.space, elbow, wrist, FOREARM_WIDTHS[1] * L / 2, fore)
@@ -118,10 +122,9 @@ class Rig:
 
     # -- building -------------------------------------------------------------------------
     def _palm_point(self, local: np.ndarray) -> np.ndarray:
-        """Palm-local (fraction of length along, fraction of width toward the thumb) to world."""
-        L = self.length
-        return np.array(self.palm.local_to_world((local[0] * PALM_LEN * L,
-                                                  -local[1] * PALM_WIDTH * L)))
+        """Palm-local (palm lengths along, and across toward the thumb) to world."""
+        P = PALM_LEN * self.length
+        return np.array(self.palm.local_to_world((local[0] * P, -local[1] * P)))
 
     def _add_finger(self, f: int) -> None:
         L = self.length
@@ -190,13 +193,13 @@ class Rig:
             x = np.array(self.chains[f][0].position)
             for p, body in enumerate(self.chains[f]):
                 acc += targets_rad[4 + 3 * f + p]
-                body.position, body.angle = tuple(x), acc
+                body.angle, body.position = acc, tuple(x)  # the angle first: it turns about the CoG
                 x = x + FINGER_LENS[f, p] * self.length * _unit(acc)
         acc = self.palm.angle
         x = np.array(self.thumb[0].position)
         for p, body in enumerate(self.thumb):
             acc += targets_rad[16 + p] + (math.radians(THUMB_REST_DEG) if p == 0 else 0.0)
-            body.position, body.angle = tuple(x), acc
+            body.angle, body.position = acc, tuple(x)
             x = x + THUMB_LENS[p] * self.length * _unit(acc)
 
     def step(self, wrist_targets: np.ndarray, angle_targets: np.ndarray) -> None:
@@ -253,11 +256,8 @@ class Rig:
         )
 
     def _palm_outline(self) -> np.ndarray:
-        """Palm polygon: narrow at the wrist crease, widest below the knuckles, rounded top."""
-        local = np.array([[0.0, -0.36], [0.3, -0.50], [0.75, -0.50], [0.9, -0.46],
-                          [0.96, -0.33], [1.0, -0.11], [0.98, 0.11], [0.92, 0.33], [0.78, 0.46],
-                          [0.45, 0.50], [0.2, 0.46], [0.0, 0.36]])
-        return np.array([self._palm_point(p) for p in local])
+        """Palm polygon (:data:`PALM_OUTLINE`) in world coordinates."""
+        return np.array([self._palm_point(p) for p in PALM_OUTLINE])
 
 
 def _wrap(angle: float) -> float:

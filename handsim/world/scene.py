@@ -15,9 +15,10 @@ import numpy as np
 from handsim.world import trajectory
 from handsim.world.body import RIGHT_ARM_PIVOT_M, RIGHT_SHOULDER_M
 from handsim.world.camera import Camera
+from handsim.world.hand_geometry import FOREARM, UPPER_ARM
 from handsim.world.lighting import LightingTimeline
 from handsim.world.posture import POSTURES
-from handsim.world.rig import FOREARM, UPPER_ARM, HandPose, Rig
+from handsim.world.rig import HandPose, Rig
 from handsim.world.scenario import Scenario
 
 #: Physics sub-steps per frame (240 Hz at 30 fps keeps the finger springs stable).
