@@ -8,8 +8,8 @@ scenario to video, truth CSV and contact sheet), ``fidelity`` (the sim-to-real g
 scenarios). User
 mistakes print one line and exit with status 2, without a traceback.
 
-One module per family: :mod:`~.runs` (bench, sweep), :mod:`~.clips` (render, fidelity, anatomy, list),
-:mod:`~.live` (track, score); :mod:`~.args` holds the shared argument types.
+One module per family: :mod:`~.runs` (bench, sweep), :mod:`~.clips` (render, fidelity,
+anatomy, list), :mod:`~.live` (track, score); :mod:`~.args` holds the shared argument types.
 """
 
 from __future__ import annotations

@@ -17,11 +17,12 @@ import numpy as np
 
 from handsim.render import skin, textures
 from handsim.render.blur import BLUR_MIN_PX, composite_clipped, motion_blur
-from handsim.render.details import SKIN_TILE, draw_details, skin_texture
+from handsim.render.details import SKIN_TILE, palm_lines, skin_texture
 from handsim.render.fixed import SHIFT, fix
-from handsim.render.labels import ARM_SKIN, CLOTHING, HAND
-from handsim.render.shading import shade8
-from handsim.world.hand_geometry import FINGER_WIDTHS, FOREARM_WIDTHS, THUMB_WIDTH
+from handsim.render.hand import Canvases, draw_hand
+from handsim.render.labels import ARM_SKIN, CLOTHING
+from handsim.render.shading import cast_shadow, shade8, shade_inside
+from handsim.world.hand_geometry import FINGER_WIDTHS, FOREARM_WIDTHS
 from handsim.world.rig import HandPose
 from handsim.world.scene import Scene
 
@@ -31,31 +32,6 @@ HEIGHT_SIGMA = 0.45
 SHADING_SCALE = 4
 #: Upper-arm width [m] as seen (a 0.09-0.10 m arm, partly hidden by the torso).
 UPPER_ARM_WIDTH_M = 0.075
-
-
-#: Ids of the hand's parts in the part canvas, in drawing order (a later part covers an
-#: earlier one): the palm, the 3 phalanges of each finger (index to little), the thumb's 3.
-PALM_PART = 1
-
-
-def finger_part(f: int, p: int) -> int:
-    return 2 + 3 * f + p
-
-
-def thumb_part(p: int) -> int:
-    return 14 + p
-
-
-#: The parts each of the 21 keypoints (MediaPipe's order: wrist; thumb CMC, MCP, IP, tip; then
-#: index, middle, ring, little: MCP, PIP, DIP, tip) belongs to: it is hidden where another part
-#: covers it.
-KEYPOINT_PARTS = (
-    (PALM_PART,),
-    (PALM_PART, thumb_part(0)), (thumb_part(0), thumb_part(1)), (thumb_part(1), thumb_part(2)),
-    (thumb_part(2),),
-    *((PALM_PART, finger_part(f, 0)) if j == 0 else (finger_part(f, j - 1), finger_part(f, j))
-      if j < 3 else (finger_part(f, 2),) for f in range(4) for j in range(4)),
-)
 
 
 @dataclass(frozen=True)
@@ -81,7 +57,7 @@ class ArmLayer:
         self.shading = sc.lighting.shading
         self.skin_tex = textures.skin_detail(SKIN_TILE, rng, colour=False)
         self.colours = {name: tuple(float(v) for v in skin.region(tone, name)) + (255.0,)
-                        for name in ("palm", "back", "forearm", "crease", "nail")}
+                        for name in ("palm", "back", "forearm", "nail", "tip")}
         sleeve = np.asarray(sc.person.shirt_rgb, np.float64) * 0.92
         self.colours["sleeve"] = (*map(float, sleeve), 255.0)
         self.sleeve = sc.sleeve_fraction  # 0 short, 1 long, between: where it ends
@@ -147,31 +123,21 @@ class ArmLayer:
             along = (reach - upper) / max(float(np.hypot(*(wr - el))), 1e-6)
             self._forearm(canvases, el, wr, origins, L * s * 1.12, c["sleeve"], CLOTHING,
                           upto=1.0 if self.sleeve == 1 else min(along, 1.0))
-        # Hand: palm, fingers, thumb (in front of the palm when it crosses it).
-        palm = fix(px["palm"] - corigin)
-        cv2.fillPoly(rgb, [palm], c["palm"], cv2.LINE_AA, SHIFT)
-        cv2.fillPoly(alpha, [palm], 255, cv2.LINE_AA, SHIFT)
-        cv2.fillPoly(label, [fix(px["palm"] - origin)], HAND, cv2.LINE_8, SHIFT)
-        cv2.fillPoly(parts, [fix(px["palm"] - origin)], PALM_PART, cv2.LINE_8, SHIFT)
-        fc, fl = fixed(px["fingers"])
-        back = pose.finger_flexion > math.pi / 2
-        for f in range(4):
-            for p in range(3):
-                i = 4 * f + p
-                width = FINGER_WIDTHS[f] * L * s * (1 - 0.08 * p)
-                cap((fc[i], fl[i]), (fc[i + 1], fl[i + 1]), width,
-                    c["back"] if back[f, p] else c["palm"], HAND, finger_part(f, p))
-        tc, tl = fixed(px["thumb"])
-        for p in range(3):
-            cap((tc[p], tl[p]), (tc[p + 1], tl[p + 1]), THUMB_WIDTH * L * s * (1 - 0.08 * p),
-                c["palm"], HAND, thumb_part(p))
-        draw_details(rgb, pose, px, corigin, L * s, c, cam, d, L)
-        light = shade8(alpha, self.light, HEIGHT_SIGMA * FINGER_WIDTHS[1] * L * s, self.shading,
-                       scale=SHADING_SCALE)
+        # Hand: palm, fingers, webs and thumb, back to front, each edge on the detail canvas.
+        detail, raised = np.full_like(alpha, 128), np.zeros_like(alpha)
+        cvs = Canvases(rgb, alpha, detail, raised, label, parts, corigin, origin)
+        draw_hand(cvs, pose, px, c, L * s, palm_lines(pose, cam, d, L))
+        sigma = HEIGHT_SIGMA * FINGER_WIDTHS[1] * L * s
+        light = shade8(alpha, self.light, sigma, self.shading, scale=SHADING_SCALE)
+        cv2.multiply(light, detail, dst=light, scale=1 / 128)
+        if raised.any():
+            cv2.multiply(light, shade_inside(raised, self.light, sigma, self.shading,
+                                             scale=SHADING_SCALE), dst=light, scale=1 / 128)
         wrist = cam.project(pose.wrist, d) - corigin
         cv2.multiply(light, skin_texture(self.skin_tex, wrist, alpha.shape), dst=light,
                      scale=1 / 128)
         cv2.multiply(rgb, cv2.cvtColor(light, cv2.COLOR_GRAY2RGB), dst=rgb, scale=1 / 128)
+        cast_shadow(frame, alpha, (cx0, cy0), self.light, L * s)
         shift = (0, 0)
         if math.hypot(*blur_px) >= BLUR_MIN_PX:
             rgb, alpha, shift = motion_blur(rgb, alpha, *blur_px)

@@ -42,9 +42,45 @@ def shade8(alpha: np.ndarray, light_dir: np.ndarray, sigma: float, strength: flo
     return m8 if scale == 1 else cv2.resize(m8, (w, h), interpolation=cv2.INTER_LINEAR)
 
 
+def shade_inside(alpha: np.ndarray, light_dir: np.ndarray, sigma: float, strength: float,
+                 scale: int = 1) -> np.ndarray:
+    """:func:`shade8` inside ``alpha`` and neutral (128) outside it: the rounding of parts that
+    lie over another surface (a fist's folded fingers over its palm)."""
+    m8 = shade8(alpha, light_dir, sigma, strength, scale)
+    return cv2.add(cv2.multiply(m8, alpha, scale=1 / 255),
+                   cv2.multiply(cv2.bitwise_not(alpha), 128, scale=1 / 255, dtype=cv2.CV_8U))
+
+
 def apply_shading(rgb: np.ndarray, alpha: np.ndarray, light_dir: np.ndarray, sigma: float,
                   strength: float, scale: int = 1) -> np.ndarray:
     """``rgb`` times the shading of ``alpha``, as a new array."""
     m8 = shade8(alpha, light_dir, sigma, strength, scale)
     return cv2.multiply(np.ascontiguousarray(rgb), cv2.cvtColor(m8, cv2.COLOR_GRAY2RGB),
                         scale=1 / 128)
+
+
+#: Cast shadow of the hand and arm on what lies just behind them (face, body): its darkness,
+#: softness and offset away from the light, the last two as shares of the hand's length [px].
+SHADOW_DARKNESS, SHADOW_SOFTNESS, SHADOW_OFFSET = 0.25, 0.06, 0.05
+
+
+def cast_shadow(frame: np.ndarray, alpha: np.ndarray, at: tuple[int, int],
+                light_dir: np.ndarray, hand_px: float, scale: int = 4) -> None:
+    """Darken ``frame`` in place under a soft copy of ``alpha`` (placed at ``at`` = (x, y))
+    moved away from the light: the occlusion edge a hand has over a face, lit by a room's
+    diffuse light. Computed at 1/``scale`` resolution (it is smooth)."""
+    h, w = alpha.shape
+    x0, y0 = at
+    fh, fw = frame.shape[:2]
+    h, w = min(h, fh - y0), min(w, fw - x0)
+    if h <= scale or w <= scale:
+        return
+    small = cv2.resize(alpha[:h, :w], (w // scale, h // scale), interpolation=cv2.INTER_AREA)
+    shift = -np.asarray(light_dir, float) * SHADOW_OFFSET * hand_px / scale
+    move = np.float32([[1, 0, shift[0]], [0, 1, shift[1]]])
+    small = cv2.warpAffine(small, move, (small.shape[1], small.shape[0]))
+    small = cv2.GaussianBlur(small, (0, 0), max(SHADOW_SOFTNESS * hand_px / scale, 0.5))
+    keep = cv2.resize(cv2.convertScaleAbs(small, alpha=-SHADOW_DARKNESS, beta=255), (w, h),
+                      interpolation=cv2.INTER_LINEAR)
+    region = frame[y0:y0 + h, x0:x0 + w]
+    region[:] = cv2.multiply(region, cv2.cvtColor(keep, cv2.COLOR_GRAY2RGB), scale=1 / 255)

@@ -20,7 +20,7 @@ REGION_TINT = {
     "forearm": (0.96, 0.95, 0.93),
     "face": (1.02, 0.97, 0.96),
     "cheek": (1.05, 0.92, 0.92),
-    "crease": (0.80, 0.72, 0.72),
+    "tip": (1.05, 0.96, 0.96),  # fingertip pads, redder than the palm
     "nail": (1.08, 1.02, 1.04),
     "shadow": (0.62, 0.56, 0.55),
 }

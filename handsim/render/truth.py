@@ -25,7 +25,8 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from handsim.render.arm import KEYPOINT_PARTS, LayerTruth
+from handsim.render.arm import LayerTruth
+from handsim.render.hand import KEYPOINT_PARTS
 from handsim.render.labels import FACE_SKIN, HAND
 
 #: The two ways a point can be "on the hand" (see the module docstring).

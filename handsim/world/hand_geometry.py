@@ -47,3 +47,5 @@ PALM_OUTLINE = np.array([
     [0.93, 0.37], [0.80, 0.38], [0.62, 0.40], [0.44, 0.44], [0.26, 0.44], [0.10, 0.36],
     [0.0, 0.27],
 ])
+#: The outline point at the index finger's radial corner, where the thumb's web starts.
+INDEX_CORNER = 12

@@ -8,7 +8,8 @@ import numpy as np
 
 from handsim.cli import main
 from handsim.env import HandTrackingEnv
-from handsim.render.arm import PALM_PART, LayerTruth, finger_part, thumb_part
+from handsim.render.arm import LayerTruth
+from handsim.render.hand import PALM_PART, finger_part, thumb_part
 from handsim.render.truth import keypoint_visibility
 
 
