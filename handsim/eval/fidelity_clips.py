@@ -38,7 +38,10 @@ class FaceFinder:
 
 
 def sim_stream(scenario) -> Iterator[tuple[np.ndarray, object, object]]:
-    """(frame, hand box, face box) of a simulated clip, both boxes from the ground truth."""
+    """(frame, hand box, face box) of a simulated clip from the ground truth, each defined as on
+    the real clips: the hand box is its 21 keypoints' bounds (a real clip's truth is its
+    landmarks' bounds, a little inside the silhouette), the face only while the hand is not
+    over it (the face finder on real clips misses a covered face)."""
     from handsim.env import HandTrackingEnv
     from handsim.eval.clip import rollout
     from handsim.render.labels import FACE_SKIN
@@ -46,8 +49,15 @@ def sim_stream(scenario) -> Iterator[tuple[np.ndarray, object, object]]:
     env = HandTrackingEnv(scenario)
     for _, obs, info in rollout(env, env.scenario.seed):
         face = cv2.boundingRect((env.unwrapped.ground_truth()[1] == FACE_SKIN).astype(np.uint8))
-        hand = np.asarray(info["hand_bbox"], float) if info["hand_visible_fraction"] > 0 else None
-        yield obs, hand, (np.asarray(face, float) if face[2] else None)
+        hand = keypoint_box(info["hand_keypoints"]) if info["hand_visible_fraction"] > 0 else None
+        seen = face[2] and not info["over_face"]
+        yield obs, hand, (np.asarray(face, float) if seen else None)
+
+
+def keypoint_box(keypoints: np.ndarray) -> np.ndarray:
+    """(x, y, w, h) bounds of (21, 2) keypoints [px]."""
+    lo, hi = keypoints.min(axis=0), keypoints.max(axis=0)
+    return np.array([lo[0], lo[1], hi[0] - lo[0], hi[1] - lo[1]], float)
 
 
 def real_stream(source: str, truth_path: Path) -> Iterator[tuple[np.ndarray, object, object]]:

@@ -13,15 +13,17 @@ from handsim.world.colour import SKIN_LOCUS_G, SKIN_LOCUS_R, chromaticity
 
 #: Per-episode tone variation: relative luminance and chromaticity shift (1 sigma).
 TONE_LUMA_SIGMA, TONE_CHROMA_SIGMA = 0.04, 0.006
-#: Region multipliers on the base tone (R, G, B), from photographs of hands and faces.
+#: Region multipliers on the base tone (R, G, B), from photographs of hands and faces, with the
+#: red balance matched to real webcam clips (``handtrack fidelity``: real hands' chromaticity r
+#: 0.404-0.436, faces' 0.331-0.413, so a face reads less red than the hand beside it).
 REGION_TINT = {
-    "palm": (1.07, 1.02, 1.02),
-    "back": (1.0, 1.0, 1.0),
-    "forearm": (0.96, 0.95, 0.93),
-    "face": (1.02, 0.97, 0.96),
-    "cheek": (1.05, 0.92, 0.92),
-    "tip": (1.05, 0.96, 0.96),  # fingertip pads, redder than the palm
-    "nail": (1.08, 1.02, 1.04),
+    "palm": (1.04, 1.02, 1.03),  # lighter than the back
+    "back": (0.98, 1.0, 1.01),
+    "forearm": (0.96, 0.96, 0.95),
+    "face": (0.89, 0.99, 1.09),
+    "cheek": (0.94, 0.95, 1.0),
+    "tip": (1.03, 0.97, 0.97),  # fingertip pads, redder than the palm
+    "nail": (1.08, 1.04, 1.06),
     "shadow": (0.62, 0.56, 0.55),
 }
 
