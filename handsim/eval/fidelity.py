@@ -1,8 +1,8 @@
 """The sim-to-real gap: the same statistics measured on simulated clips and on real ones.
 
-A clip is a stream of (RGB frame, hand box, face box) with the hand box from the truth (the
-simulator's, or a real clip's annotation) and the face box from the simulator's label image or,
-on real clips, scikit-image's LBP frontal-face cascade. Every frame is first fitted to
+A clip is a stream of (RGB frame, hand box, face box) with the hand box from the truth (a real
+clip's annotation, the bounds of its 21 landmarks; the simulator's 21 keypoints' bounds) and the
+face box from scikit-image's LBP frontal-face cascade on both. Every frame is first fitted to
 MEASURE_WIDTH px wide, so densities compare across cameras. Per frame (where the truth sees
 the hand):
 

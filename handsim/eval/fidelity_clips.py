@@ -1,5 +1,7 @@
 """Where ``handtrack fidelity``'s clips come from: simulated scenarios and real clips on disk,
-each as a stream of (RGB frame, hand box, face box) for :class:`~handsim.eval.fidelity.ClipMeter`.
+each as a stream of (RGB frame, hand box, face box) for :class:`~handsim.eval.fidelity.ClipMeter`,
+with both boxes made the same way for both: the hand's from its 21 keypoints, the face's by
+the same face finder.
 """
 
 from __future__ import annotations
@@ -7,7 +9,6 @@ from __future__ import annotations
 from collections.abc import Iterator
 from pathlib import Path
 
-import cv2
 import numpy as np
 
 from handsim.eval.fidelity import fit_width
@@ -38,20 +39,17 @@ class FaceFinder:
 
 
 def sim_stream(scenario) -> Iterator[tuple[np.ndarray, object, object]]:
-    """(frame, hand box, face box) of a simulated clip from the ground truth, each defined as on
-    the real clips: the hand box is its 21 keypoints' bounds (a real clip's truth is its
-    landmarks' bounds, a little inside the silhouette), the face only while the hand is not
-    over it (the face finder on real clips misses a covered face)."""
+    """(frame, hand box, face box) of a simulated clip, each found as on the real clips: the
+    hand box is its 21 keypoints' bounds (a real clip's truth is its landmarks' bounds, a little
+    inside the silhouette), the face is the cascade's (:class:`FaceFinder`)."""
     from handsim.env import HandTrackingEnv
     from handsim.eval.clip import rollout
-    from handsim.render.labels import FACE_SKIN
 
     env = HandTrackingEnv(scenario)
+    faces = FaceFinder()
     for _, obs, info in rollout(env, env.scenario.seed):
-        face = cv2.boundingRect((env.unwrapped.ground_truth()[1] == FACE_SKIN).astype(np.uint8))
         hand = keypoint_box(info["hand_keypoints"]) if info["hand_visible_fraction"] > 0 else None
-        seen = face[2] and not info["over_face"]
-        yield obs, hand, (np.asarray(face, float) if seen else None)
+        yield obs, hand, faces(obs)
 
 
 def keypoint_box(keypoints: np.ndarray) -> np.ndarray:

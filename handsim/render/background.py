@@ -19,6 +19,9 @@ WALLS = [(226, 222, 212), (214, 200, 176), (200, 202, 204), (200, 214, 196), (19
 BOOKS = [(150, 40, 40), (40, 70, 130), (50, 110, 60), (200, 170, 60), (90, 60, 40),
          (220, 220, 210), (30, 30, 35), (160, 90, 30), (110, 40, 90), (70, 120, 140)]
 DEFOCUS_SIGMA = 1.1  # [px] background blur at the user's focus distance
+#: Sheets and notes on the wall: always this many, plus up to this many more with clutter.
+NOTICES = (3, 4)
+NOTE_PAPERS = [(236, 234, 226), (240, 226, 120), (250, 200, 120), (170, 220, 240)]
 
 
 def office(height: int, width: int, clutter: int, rng: np.random.Generator) -> np.ndarray:
@@ -36,6 +39,7 @@ def office(height: int, width: int, clutter: int, rng: np.random.Generator) -> n
     _shelf(img, width, height, 1 - side, clutter, rng)
     _picture(img, width, height, side, rng)
     _desk_and_monitor(img, width, height, 1 - side, rng)
+    _notices(img, width, height, side, clutter, rng)
     return cv2.GaussianBlur(img, (0, 0), DEFOCUS_SIGMA)
 
 
@@ -105,6 +109,27 @@ def _picture(img, w, h, side, rng) -> None:
     _rect(img, cx - pw + 6, cy - ph + 6, cx + pw - 6, cy + ph - 6, art)
     cv2.circle(img, (int(cx), int(cy)), int(ph * 0.5), tuple(int(v) for v in 255 - art), -1,
                cv2.LINE_AA)
+
+
+def _notices(img, w, h, side, clutter, rng) -> None:
+    """Printed sheets and sticky notes pinned to the wall, their text lines as short dark
+    dashes: the small corners a real office wall is full of (real webcam backgrounds hold
+    0.7-2.6 corners per 1000 px, ``handtrack fidelity``; the bare painted wall had 0.5)."""
+    for _ in range(NOTICES[0] + min(clutter, NOTICES[1])):
+        sw, sh = rng.uniform(0.04, 0.07) * w, rng.uniform(0.06, 0.1) * h
+        x0 = rng.uniform(0.22, 0.7) * w if rng.random() < 0.6 else rng.uniform(0.02, 0.95) * w
+        y0 = rng.uniform(0.03, 0.55) * h
+        paper = np.array(NOTE_PAPERS[rng.integers(len(NOTE_PAPERS))]) * rng.uniform(0.9, 1.0)
+        _rect(img, x0, y0, x0 + sw, y0 + sh, paper)
+        y = y0 + 0.15 * sh
+        while y < y0 + 0.88 * sh:
+            x = x0 + 0.1 * sw
+            while x < x0 + 0.85 * sw:
+                dash = rng.uniform(0.08, 0.3) * sw
+                cv2.line(img, (int(x), int(y)), (int(min(x + dash, x0 + 0.9 * sw)), int(y)),
+                         tuple(int(v) for v in paper * 0.35), 1, cv2.LINE_AA)
+                x += dash + rng.uniform(0.04, 0.08) * sw
+            y += rng.uniform(0.09, 0.14) * sh
 
 
 def _desk_and_monitor(img, w, h, side, rng) -> None:

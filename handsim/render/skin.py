@@ -20,8 +20,8 @@ REGION_TINT = {
     "palm": (1.04, 1.02, 1.03),  # lighter than the back
     "back": (0.98, 1.0, 1.01),
     "forearm": (0.96, 0.96, 0.95),
-    "face": (0.89, 0.99, 1.09),
-    "cheek": (0.94, 0.95, 1.0),
+    "face": (0.91, 0.99, 1.06),
+    "cheek": (0.98, 0.94, 0.96),
     "tip": (1.03, 0.97, 0.97),  # fingertip pads, redder than the palm
     "nail": (1.08, 1.04, 1.06),
     "shadow": (0.62, 0.56, 0.55),

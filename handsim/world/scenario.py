@@ -24,11 +24,13 @@ from handsim.world.config import bounded, build, check_fields, one_of
 from handsim.world.factors import apply_factors
 
 #: Peak hand speed of each movement [m/s]. Slow: a hand drifting past the face in 1-3 s, the
-#: paper's slow videos; quick: a sweeping wave or a fast point (a brisk wave peaks near 2 m/s).
-SPEED_BANDS_MPS = {"slow": (0.10, 0.30), "quick": (0.80, 2.00)}
+#: paper's slow videos; quick: a sweeping wave or a fast point, measured on real webcam clips
+#: (``handtrack fidelity``): their fastest hands move 0.21-0.31 hand widths a frame at the 95th
+#: percentile, at most 0.3-0.5, which peaks of 0.5-1.2 m/s give (0.8-2.0 gave twice that).
+SPEED_BANDS_MPS = {"slow": (0.10, 0.30), "quick": (0.50, 1.20)}
 #: A continuous peak speed (``motion.speed_mps``) counts as Table 1's "quick" above this [m/s]:
-#: midway between the bands, whose gap (0.3-0.8) no shipped scenario uses.
-QUICK_ABOVE_MPS = 0.5
+#: midway between the bands, whose gap (0.3-0.5) no shipped scenario uses.
+QUICK_ABOVE_MPS = 0.4
 #: Moves of a continuous-speed scenario peak within this relative spread of ``speed_mps``.
 SPEED_SPREAD = 0.1
 

@@ -33,8 +33,17 @@ def test_the_gap_of_a_clip_against_itself_is_inside(tmp_path, capsys):
     real = tmp_path / "real"
     real.mkdir()
     assert main(["render", str(scenario), "--out", str(real / "clip.mp4"), "--truth",
-                 str(real / "clip.truth.csv")]) == 0
+                 str(tmp_path / "mask.csv"), "--keypoints", str(tmp_path / "kp.csv")]) == 0
     capsys.readouterr()
+    # A real clip's truth is its landmarks' bounds: write the rendered clip's so.
+    rows = np.loadtxt(tmp_path / "kp.csv", delimiter=",", skiprows=1).reshape(-1, 64)
+    seen = np.loadtxt(tmp_path / "mask.csv", delimiter=",", skiprows=1)[:, -1]
+    xy = rows[:, 1:].reshape(-1, 21, 3)[..., :2]
+    lo, hi = xy.min(axis=1), xy.max(axis=1)
+    lines = ["frame,cx,cy,x,y,w,h,visible"] + [
+        f"{k},{(a[0] + b[0]) / 2},{(a[1] + b[1]) / 2},{a[0]},{a[1]},{b[0] - a[0]},{b[1] - a[1]},"
+        f"{int(v)}" for k, (a, b, v) in enumerate(zip(lo, hi, seen, strict=True))]
+    (real / "clip.truth.csv").write_text("\n".join(lines) + "\n")
     assert main(["fidelity", "--suite", str(scenario), "--real", str(real), "--json",
                  "--out", str(tmp_path / "f")]) == 0
     stats = json.loads(capsys.readouterr().out)["stats"]

@@ -14,7 +14,12 @@ from handsim.errors import HandsimError, ScenarioError
 from handsim.render.labels import ARM_SKIN, CLOTHING
 from handsim.world.colour import in_skin_locus
 from handsim.world.factors import FACTORS, SKIN_DARK_RGB, SKIN_LIGHT_RGB
-from handsim.world.scenario import load_scenario, parse_scenario, scenario_to_dict
+from handsim.world.scenario import (
+    QUICK_ABOVE_MPS,
+    load_scenario,
+    parse_scenario,
+    scenario_to_dict,
+)
 
 BASE = 'frames = 40\nseed = 3\nperson = "wei"\n'
 
@@ -45,8 +50,8 @@ def test_bad_factors_are_clean_errors(tmp_path, table, message):
 
 
 def test_speed_threshold_decides_the_table1_type(tmp_path):
-    slow = _load(tmp_path, BASE + "[motion]\nspeed_mps = 0.5\n")
-    quick = _load(tmp_path, BASE + "[motion]\nspeed_mps = 0.51\n")
+    slow = _load(tmp_path, BASE + f"[motion]\nspeed_mps = {QUICK_ABOVE_MPS}\n")
+    quick = _load(tmp_path, BASE + f"[motion]\nspeed_mps = {QUICK_ABOVE_MPS + 0.01}\n")
     assert slow.type[0] == "0" and quick.type[0] == "1"
 
 
