@@ -17,6 +17,9 @@ the hand):
   chromaticity (mean and spread of r) in the inner half of each box;
 - ``corners_hand``, ``corners_face``, ``corners_background``: ``goodFeaturesToTrack`` corners
   (quality 0.01, 3 px apart) per 1000 px in each region;
+- ``noise_dark``, ``noise_mid``, ``noise_bright``: temporal noise [DN]: the std of the change
+  since the last frame over sqrt(2), in still 8x8 blocks (mean change under STILL_DN), by the
+  block's grey level (NOISE_BINS), what is left after a webcam's own denoising and compression;
 - ``survival_<k>_<bin>``: the share of LK features seeded in the hand box (every
   SEED_EVERY frames) still tracked and inside the true box k = 1, 5, 10 frames later, by the
   hand's mean speed over those frames (bins SPEED_BINS, in hand widths per frame).
@@ -43,6 +46,8 @@ LK = {"winSize": (21, 21), "maxLevel": 3,
       "criteria": (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 20, 0.03)}
 SPEED_BINS = (("slow", 0.0, 0.05), ("medium", 0.05, 0.15), ("fast", 0.15, np.inf))
 BOOTSTRAP, RNG_SEED = 200, 7
+NOISE_BLOCK, STILL_DN, NOISE_MAX_DN = 8, 0.5, 6.0  # a block with more change is moving
+NOISE_BINS = (("dark", 0, 80), ("mid", 80, 160), ("bright", 160, 256))
 
 
 def _inner(box, shape) -> tuple[int, int, int, int] | None:
@@ -83,6 +88,23 @@ def blur_length(gray: np.ndarray, direction: np.ndarray) -> float:
     return max((across / max(along, 1e-6)) ** 2 - 1.0, 0.0)
 
 
+def temporal_noise(before: np.ndarray, after: np.ndarray) -> dict[str, float]:
+    """Median temporal noise [DN] of the still blocks of two grey frames, by grey level."""
+    b = NOISE_BLOCK
+    h, w = (before.shape[0] // b) * b, (before.shape[1] // b) * b
+    a = before[:h, :w].astype(np.float32)
+    d = (after[:h, :w].astype(np.float32) - a).reshape(h // b, b, w // b, b)
+    level = a.reshape(h // b, b, w // b, b).mean(axis=(1, 3))
+    std = d.std(axis=(1, 3)) / np.sqrt(2.0)
+    still = (np.abs(d.mean(axis=(1, 3))) < STILL_DN) & (std < NOISE_MAX_DN)
+    out = {}
+    for name, lo, hi in NOISE_BINS:
+        sel = still & (level >= lo) & (level < hi)
+        if sel.any():
+            out[name] = float(np.median(std[sel]))
+    return out
+
+
 def fit_width(frame: np.ndarray, *boxes):
     """The frame at MEASURE_WIDTH px wide, and the boxes scaled with it."""
     s = MEASURE_WIDTH / frame.shape[1]
@@ -100,6 +122,7 @@ class ClipMeter:
         self.samples: dict[str, list[float]] = {}
         self.prev_centre: np.ndarray | None = None
         self.window: deque = deque(maxlen=max(HORIZONS) + 1)
+        self.prev_gray: np.ndarray | None = None
         self.k = 0
 
     def _put(self, name: str, value: float) -> None:
@@ -119,6 +142,10 @@ class ClipMeter:
         self._corners(gray, hb, _clip_box(face_box, frame.shape))
         self.window.append((gray, hb, None if hand_box is None else hand_box[2]))
         self._survival()
+        if self.prev_gray is not None and self.prev_gray.shape == gray.shape:
+            for name, value in temporal_noise(self.prev_gray, gray).items():
+                self._put(f"noise_{name}", value)
+        self.prev_gray = gray
         self.k += 1
 
     def _chroma(self, region: str, frame: np.ndarray, box) -> None:

@@ -2,8 +2,8 @@
 
 Fresh Gaussian noise for a 640x480x3 frame costs 10-16 ms here, so the noise is drawn once per
 episode into a tile a little larger than the frame, slightly blurred and mixed across channels as
-a Bayer sensor's demosaicing leaves it, and added each frame at a random offset with two
-saturating ``cv2`` operations.
+a Bayer sensor's demosaicing leaves it, and added each frame at a random offset, scaled by the
+pixel's brightness as shot noise is, with saturating ``cv2`` operations.
 """
 
 from __future__ import annotations
@@ -15,10 +15,28 @@ import numpy as np
 TILE_MARGIN = 64
 #: Demosaicing spreads noise over ~1 px and correlates channels.
 NOISE_BLUR_SIGMA, NOISE_CHANNEL_MIX = 0.6, 0.35
+#: Noise by brightness, measured on the real webcam's JPEG frames (temporal noise in still 8x8
+#: grey blocks, as ``handtrack fidelity`` measures it: 0.7 DN in the dark, 1.1 at mid grey, 0.3
+#: in highlights): shot noise grows as sqrt(READ + SHOT * level) [DN^2] and highlights above
+#: KNEE lose it as they near clipping and the pipeline flattens them. ``sigma`` is the curve's
+#: value at mid grey in one channel (1.45 gives the measured 1.1 in grey).
+READ_VAR, SHOT_VAR, KNEE = 0.13, 0.009, 120.0
+MID_GREY = 128.0
+#: Fixed point: the tile holds |noise| x TILE_ONE for unit sigma, the sigma map SIGMA_ONE x DN.
+TILE_ONE, SIGMA_ONE = 32.0, 8.0
+
+
+def sigma_curve(level: np.ndarray, sigma: float) -> np.ndarray:
+    """Noise std [DN] at pixel ``level`` (0-255) for a camera whose mid-grey noise is ``sigma``."""
+    def shape(x):
+        return np.sqrt(READ_VAR + SHOT_VAR * x) * np.clip((255.0 - x) / (255.0 - KNEE), 0.0, 1.0)
+
+    return sigma * shape(np.asarray(level, np.float64)) / shape(MID_GREY)
 
 
 class NoiseTile:
-    """Precomputed signed noise, split into positive and negative uint8 parts."""
+    """Precomputed unit noise, split into positive and negative uint8 parts, scaled per pixel
+    by the frame's brightness (:func:`sigma_curve`) when applied."""
 
     def __init__(self, sigma: float, height: int, width: int, rng: np.random.Generator) -> None:
         self.height, self.width = height, width
@@ -26,10 +44,12 @@ class NoiseTile:
         noise = rng.normal(0, 1, shape).astype(np.float32)
         noise = cv2.GaussianBlur(noise, (0, 0), NOISE_BLUR_SIGMA)
         noise += NOISE_CHANNEL_MIX * noise.mean(axis=2, keepdims=True)
-        noise *= sigma / max(float(noise.std()), 1e-9)
+        noise *= TILE_ONE / max(float(noise.std()), 1e-9)
         self.pos = np.clip(np.round(noise), 0, 255).astype(np.uint8)
         self.neg = np.clip(np.round(-noise), 0, 255).astype(np.uint8)
         self.sigma = sigma
+        lut = np.round(sigma_curve(np.arange(256), sigma) * SIGMA_ONE)
+        self.lut = np.clip(lut, 0, 255).astype(np.uint8)
 
     def apply(self, frame: np.ndarray, rng: np.random.Generator) -> None:
         """Add the noise to ``frame`` in place, at a random offset."""
@@ -37,8 +57,11 @@ class NoiseTile:
             return
         oy, ox = rng.integers(0, TILE_MARGIN, 2)
         sl = np.s_[oy:oy + self.height, ox:ox + self.width]
-        cv2.add(frame, self.pos[sl], dst=frame)
-        cv2.subtract(frame, self.neg[sl], dst=frame)
+        level = cv2.cvtColor(cv2.LUT(cv2.cvtColor(frame, cv2.COLOR_RGB2GRAY), self.lut),
+                             cv2.COLOR_GRAY2RGB)
+        scale = 1.0 / (TILE_ONE * SIGMA_ONE)
+        cv2.add(frame, cv2.multiply(self.pos[sl], level, scale=scale), dst=frame)
+        cv2.subtract(frame, cv2.multiply(self.neg[sl], level, scale=scale), dst=frame)
 
 
 def jpeg(frame: np.ndarray, quality: int) -> np.ndarray:

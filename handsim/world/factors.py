@@ -12,7 +12,7 @@ range :func:`sample_scenario` draws from: what a seated webcam user plausibly sh
 | light_change | relative | -0.9-1 | ``lighting.gain_end`` = gain x (1 + change) |
 | light_change_s | s | 0-60 | ``lighting.change_span``: the change's duration, mid-clip |
 | temperature_k | K | 2000-10000 | ``lighting.temperature_k``: the light's colour |
-| noise | DN | 0-20 | ``camera.noise_sigma``: sensor noise at gain 1 |
+| noise | DN | 0-20 | ``camera.noise_sigma``: sensor noise at mid grey, gain 1 |
 | face_crossing | share | 0-1 | ``motion.face_crossing``: 0 never over the face, 1 through it |
 | clutter | objects | 0-20 | ``scene.clutter`` (rounded) |
 | skin_tone | 0-1 | 0-1 | ``person.skin_rgb``: light (0) to dark (1) along the skin locus |

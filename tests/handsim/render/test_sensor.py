@@ -1,0 +1,27 @@
+"""The webcam's noise follows brightness as the real webcam's measured noise does."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from handsim.render.sensor import NoiseTile, sigma_curve
+
+
+def _noise_at(level: int, sigma: float = 1.45) -> float:
+    tile = NoiseTile(sigma, 120, 160, np.random.default_rng(0))
+    frame = np.full((120, 160, 3), level, np.uint8)
+    tile.apply(frame, np.random.default_rng(1))
+    return float(frame.astype(np.float64).std())
+
+
+def test_noise_grows_from_the_dark_to_mid_grey_and_fades_toward_clipping():
+    dark, mid, bright = _noise_at(40), _noise_at(128), _noise_at(235)
+    assert dark < mid and bright < 0.5 * mid
+    assert mid == pytest.approx(1.45, rel=0.15)  # sigma is the mid-grey value of one channel
+
+
+def test_the_curve_is_the_documented_one_and_zero_noise_is_none():
+    assert sigma_curve(np.array([128.0]), 2.0)[0] == pytest.approx(2.0)
+    assert sigma_curve(np.array([255.0]), 2.0)[0] == 0.0
+    assert _noise_at(128, sigma=0.0) == 0.0
