@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from handsim.cli import args as a
+from handsim.errors import HandsimError
 from handsim.eval import outputs
 
 
@@ -46,7 +47,6 @@ def list_scenarios(ns: argparse.Namespace) -> int:
 def fidelity(ns: argparse.Namespace) -> int:
     import json
 
-    from handsim.errors import HandsimError
     from handsim.eval import fidelity as fd
     from handsim.eval import fidelity_clips as fc
     from handsim.eval.bench import load_suite
@@ -97,7 +97,6 @@ def fidelity(ns: argparse.Namespace) -> int:
 def anatomy(ns: argparse.Namespace) -> int:
     import json
 
-    from handsim.errors import HandsimError
     from handsim.eval import anatomy as an
     from handsim.world.anatomy import rig_ratios
 
@@ -116,6 +115,24 @@ def anatomy(ns: argparse.Namespace) -> int:
     if out:
         with outputs.atomic(out) as tmp:
             tmp.write_text(an.to_toml(measured, ["/".join(f.parts[-2:]) for f in files]))
+    return 0
+
+
+def postures(ns: argparse.Namespace) -> int:
+    import cv2
+
+    from handsim.eval.postures import posture_tiles, sheet
+    from handsim.world.scenario import load_scenario
+
+    out = outputs.output_file("--out", ns.out, (".png",))
+    scenario = Path(ns.scenario)
+    outputs.check_distinct({"SCENARIO": scenario if scenario.is_file() else None}, {"--out": out})
+    sc = load_scenario(ns.scenario)
+    image = sheet(posture_tiles(sc, sc.seed if ns.seed is None else ns.seed))
+    with outputs.atomic(out) as tmp:
+        if not cv2.imwrite(str(tmp), cv2.cvtColor(image, cv2.COLOR_RGB2BGR)):
+            raise HandsimError(f"cannot write {out}")
+    print(f"wrote {out}")
     return 0
 
 
@@ -153,6 +170,12 @@ def add_parsers(sub) -> None:
     an.add_argument("--out", default=None, help="also write the measured ratios (.toml), as "
                     "handsim/world/anatomy.toml ships them")
     an.set_defaults(func=anatomy)
+    ps = sub.add_parser("postures", help="every posture of the hand side by side (.png)")
+    ps.add_argument("scenario", nargs="?", default="quick/000", help="whose hand, light and "
+                    "room (a shipped name or a .toml path; default quick/000)")
+    ps.add_argument("--seed", type=a.seed, default=None, help="episode seed (default: the file's)")
+    ps.add_argument("--out", required=True, help="output image (.png)")
+    ps.set_defaults(func=postures)
     ls = sub.add_parser("list", help="list the shipped scenarios")
     ls.add_argument("--suite", choices=("quick", "table1", "extra"), default=None)
     ls.set_defaults(func=list_scenarios)
