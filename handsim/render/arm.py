@@ -123,21 +123,29 @@ class ArmLayer:
             along = (reach - upper) / max(float(np.hypot(*(wr - el))), 1e-6)
             self._forearm(canvases, el, wr, origins, L * s * 1.12, c["sleeve"], CLOTHING,
                           upto=1.0 if self.sleeve == 1 else min(along, 1.0))
-        # Hand: palm, fingers, webs and thumb, back to front, each edge on the detail canvas.
-        detail, raised = np.full_like(alpha, 128), np.zeros_like(alpha)
-        cvs = Canvases(rgb, alpha, detail, raised, label, parts, corigin, origin)
+        # Hand: palm, fingers, webs and thumb, back to front, each edge on the detail canvas,
+        # which (with the raised parts' canvas) covers only the hand's box.
+        hand_pts = np.vstack([px["palm"], px["fingers"].reshape(-1, 2), px["thumb"]])
+        hx0, hy0 = np.maximum(np.floor(hand_pts.min(0) - margin).astype(int) - (cx0, cy0), 0)
+        hx1, hy1 = np.ceil(hand_pts.max(0) + margin).astype(int) - (cx0, cy0)
+        hx1, hy1 = max(min(hx1, alpha.shape[1]), hx0 + 1), max(min(hy1, alpha.shape[0]), hy0 + 1)
+        detail = np.full((hy1 - hy0, hx1 - hx0), 128, np.uint8)
+        raised = np.zeros_like(detail)
+        cvs = Canvases(rgb, alpha, detail, raised, label, parts, corigin, origin,
+                       corigin + (hx0, hy0))
         draw_hand(cvs, pose, px, c, L * s, palm_lines(pose, cam, d, L))
         sigma = HEIGHT_SIGMA * FINGER_WIDTHS[1] * L * s
         light = shade8(alpha, self.light, sigma, self.shading, scale=SHADING_SCALE)
-        cv2.multiply(light, detail, dst=light, scale=1 / 128)
+        hand_light = light[hy0:hy1, hx0:hx1]
+        hand_light[:] = cv2.multiply(hand_light, detail, scale=1 / 128)
         if raised.any():
-            cv2.multiply(light, shade_inside(raised, self.light, sigma, self.shading,
-                                             scale=SHADING_SCALE), dst=light, scale=1 / 128)
+            hand_light[:] = cv2.multiply(hand_light, shade_inside(
+                raised, self.light, sigma, self.shading, scale=SHADING_SCALE), scale=1 / 128)
         wrist = cam.project(pose.wrist, d) - corigin
         cv2.multiply(light, skin_texture(self.skin_tex, wrist, alpha.shape), dst=light,
                      scale=1 / 128)
         cv2.multiply(rgb, cv2.cvtColor(light, cv2.COLOR_GRAY2RGB), dst=rgb, scale=1 / 128)
-        cast_shadow(frame, alpha, (cx0, cy0), self.light, L * s)
+        cast_shadow(frame, alpha[hy0:hy1, hx0:hx1], (cx0 + hx0, cy0 + hy0), self.light, L * s)
         shift = (0, 0)
         if math.hypot(*blur_px) >= BLUR_MIN_PX:
             rgb, alpha, shift = motion_blur(rgb, alpha, *blur_px)

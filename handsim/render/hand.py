@@ -74,23 +74,25 @@ class Canvases:
     parts: np.ndarray
     corigin: np.ndarray
     origin: np.ndarray
+    dorigin: np.ndarray  # where the detail and raised canvases (the hand's box) start
 
-    def fill(self, poly: np.ndarray, colour, value: int, part: int) -> None:
+    def fill(self, poly: np.ndarray, colour, value: int, part: int, convex: bool = True) -> None:
         """One polygon [px, frame] on every canvas, clearing the detail beneath it."""
-        c, o = fix(poly - self.corigin), fix(poly - self.origin)
-        cv2.fillPoly(self.rgb, [c], colour, cv2.LINE_AA, SHIFT)
-        cv2.fillPoly(self.alpha, [c], 255, cv2.LINE_AA, SHIFT)
-        cv2.fillPoly(self.detail, [c], 128, cv2.LINE_AA, SHIFT)
-        cv2.fillPoly(self.raised, [c], 0, cv2.LINE_AA, SHIFT)
-        cv2.fillPoly(self.label, [o], value, cv2.LINE_8, SHIFT)
-        cv2.fillPoly(self.parts, [o], part, cv2.LINE_8, SHIFT)
+        c, o, d = (fix(poly - at) for at in (self.corigin, self.origin, self.dorigin))
+        fill = cv2.fillConvexPoly if convex else _fill
+        fill(self.rgb, c, colour, cv2.LINE_AA, SHIFT)
+        fill(self.alpha, c, 255, cv2.LINE_AA, SHIFT)
+        fill(self.detail, d, 128, cv2.LINE_AA, SHIFT)
+        fill(self.raised, d, 0, cv2.LINE_AA, SHIFT)
+        fill(self.label, o, value, cv2.LINE_8, SHIFT)
+        fill(self.parts, o, part, cv2.LINE_8, SHIFT)
 
     def rim(self, polys: list[np.ndarray], width: int) -> None:
         """The edge the union of ``polys`` makes over what it covers: their outlines darken
         the detail just outside them (inside, the detail is cleared again); they are raised."""
         if not polys:
             return
-        c = [fix(p - self.corigin) for p in polys]
+        c = [fix(p - self.dorigin) for p in polys]
         cv2.polylines(self.detail, c, True, RIM_SHADE, 2 * width, cv2.LINE_AA, SHIFT)
         for poly in c:  # one at a time: fillPoly leaves where contours overlap unfilled
             cv2.fillConvexPoly(self.detail, poly, 128, cv2.LINE_AA, SHIFT)
@@ -98,7 +100,7 @@ class Canvases:
 
     def crease(self, lines: list[np.ndarray], width: int) -> None:
         """Polylines [px, frame] that darken the detail canvas."""
-        cv2.polylines(self.detail, [fix(line - self.corigin) for line in lines], False,
+        cv2.polylines(self.detail, [fix(line - self.dorigin) for line in lines], False,
                       CREASE_SHADE, width, cv2.LINE_AA, SHIFT)
 
 
@@ -112,7 +114,7 @@ def draw_hand(cv: Canvases, pose: HandPose, px: dict, colours: dict, hand_px: fl
     c = colours
     rim = max(1, int(round(RIM_WIDTH * hand_px)))
     thin = max(1, int(round(CREASE_WIDTH * hand_px)))
-    cv.fill(px["palm"], c["palm"], HAND, PALM_PART)
+    cv.fill(px["palm"], c["palm"], HAND, PALM_PART, convex=False)
     cv.crease(palm_lines, thin)
     back = pose.finger_flexion > math.pi / 2
     for f in range(4):
@@ -130,15 +132,19 @@ def draw_hand(cv: Canvases, pose: HandPose, px: dict, colours: dict, hand_px: fl
         cv.rim(over, rim)
         cv.crease(list(_joint_creases(joints, width)), thin)
     for web in shape.finger_webs(px["fingers"]):
-        cv.fill(web, c["palm"], HAND, PALM_PART)
+        cv.fill(web, c["palm"], HAND, PALM_PART, convex=False)
     cv.fill(shape.thumb_web(px["thumb"], px["palm"][INDEX_CORNER]), c["palm"], HAND,
-            PALM_PART)
+            PALM_PART, convex=False)
     thumb = shape.thumb_polygons(px["thumb"], THUMB_WIDTH * hand_px)
     for p, poly in enumerate(thumb):
         cv.fill(poly, c["tip"] if p == 2 else c["palm"], HAND, thumb_part(p))
     cv.rim(thumb[1:], rim)
     cv.crease(list(_joint_creases(px["thumb"], THUMB_WIDTH * hand_px)), thin)
     _thumb_nail(cv.rgb, px["thumb"] - cv.corigin, THUMB_WIDTH * hand_px, c["nail"])
+
+
+def _fill(canvas: np.ndarray, poly: np.ndarray, colour, line_type: int, shift: int) -> None:
+    cv2.fillPoly(canvas, [poly], colour, line_type, shift)
 
 
 def _joint_creases(joints: np.ndarray, width: float):

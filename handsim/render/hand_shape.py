@@ -24,32 +24,52 @@ THUMB_WEB_REACH = 0.25
 ARC_POINTS = 9  # points on each rounded end
 
 
+_ARC = np.linspace(0.0, 1.0, ARC_POINTS)  # where each rounded end's points lie on its arc
+
+
 def tapered(a: np.ndarray, b: np.ndarray, ra: float, rb: float) -> np.ndarray:
     """(M, 2) convex polygon: the hull of circles (a, ra) and (b, rb)."""
-    d = np.asarray(b, float) - np.asarray(a, float)
-    length = float(np.hypot(*d))
-    if length <= abs(ra - rb) + 1e-6:  # one circle holds the other: seen end-on
-        centre, r = (a, ra) if ra >= rb else (b, rb)
-        t = np.linspace(0, 2 * np.pi, 2 * ARC_POINTS, endpoint=False)
-        return np.asarray(centre, float) + r * np.stack([np.cos(t), np.sin(t)], 1)
-    theta = np.arctan2(d[1], d[0])
-    phi = np.arcsin((ra - rb) / length)  # the tangents lean in toward the smaller end
-    front = np.linspace(theta - np.pi / 2 - phi, theta + np.pi / 2 + phi, ARC_POINTS)
-    back = np.linspace(theta + np.pi / 2 + phi, theta + 3 * np.pi / 2 - phi, ARC_POINTS)
-    return np.vstack([np.asarray(b, float) + rb * np.stack([np.cos(front), np.sin(front)], 1),
-                      np.asarray(a, float) + ra * np.stack([np.cos(back), np.sin(back)], 1)])
+    return chain(np.array([a, b], float), np.array([ra, rb], float))[0]
+
+
+def chain(joints: np.ndarray, radii: np.ndarray) -> list[np.ndarray]:
+    """The K segments of a chain of K + 1 ``joints`` (px) with ``radii`` at them, each the
+    hull of its two joint circles; a segment seen end-on (shorter than its radii differ) is
+    the larger circle."""
+    a, b = joints[:-1], joints[1:]
+    ra, rb = radii[:-1, None], radii[1:, None]
+    d = b - a
+    length = np.hypot(d[:, 0], d[:, 1])[:, None]
+    end_on = length[:, 0] <= np.abs(ra - rb)[:, 0] + 1e-6
+    theta = np.arctan2(d[:, 1], d[:, 0])[:, None]
+    phi = np.arcsin(np.clip((ra - rb) / np.maximum(length, 1e-9), -1.0, 1.0))
+    # Tangents lean in toward the smaller end: the front arc on b, the back arc on a.
+    lo = theta - np.pi / 2 - phi
+    front = lo + _ARC * (np.pi + 2 * phi)
+    back = theta + np.pi / 2 + phi + _ARC * (np.pi - 2 * phi)
+    pts = np.concatenate([b[:, None] + rb[..., None] * _unit(front),
+                          a[:, None] + ra[..., None] * _unit(back)], axis=1)
+    if end_on.any():
+        around = np.linspace(0.0, 2 * np.pi, 2 * ARC_POINTS, endpoint=False)
+        big = np.where(ra >= rb, ra, rb)[:, 0]
+        centre = np.where(ra >= rb, a, b)
+        circles = centre[:, None] + big[:, None, None] * _unit(around[None])
+        pts[end_on] = circles[end_on]
+    return list(pts)
+
+
+def _unit(angles: np.ndarray) -> np.ndarray:
+    return np.stack([np.cos(angles), np.sin(angles)], axis=-1)
 
 
 def finger_polygons(joints: np.ndarray, width: float) -> list[np.ndarray]:
     """The three phalanges of one finger: ``joints`` (4, 2) MCP, PIP, DIP, tip [px]."""
-    r = FINGER_RADII * width
-    return [tapered(joints[p], joints[p + 1], r[p], r[p + 1]) for p in range(3)]
+    return chain(np.asarray(joints, float), FINGER_RADII * width)
 
 
 def thumb_polygons(joints: np.ndarray, width: float) -> list[np.ndarray]:
     """The thumb's metacarpal and two phalanges: ``joints`` (4, 2) CMC, MCP, IP, tip [px]."""
-    r = THUMB_RADII * width
-    return [tapered(joints[p], joints[p + 1], r[p], r[p + 1]) for p in range(3)]
+    return chain(np.asarray(joints, float), THUMB_RADII * width)
 
 
 def finger_webs(fingers: np.ndarray) -> list[np.ndarray]:
