@@ -18,7 +18,8 @@ the hand):
 - ``corners_hand``, ``corners_face``, ``corners_background``: ``goodFeaturesToTrack`` corners
   (quality 0.01, 3 px apart) per 1000 px in each region;
 - ``noise_dark``, ``noise_mid``, ``noise_bright``: temporal noise [DN]: the std of the change
-  since the last frame over sqrt(2), in still 8x8 blocks (mean change under STILL_DN), by the
+  since the last frame over sqrt(2), in still, flat 8x8 blocks (mean change under STILL_DN,
+  spread under FLAT_DN), by the
   block's grey level (NOISE_BINS), what is left after a webcam's own denoising and compression;
 - ``survival_<k>_<bin>``: the share of LK features seeded in the hand box (every
   SEED_EVERY frames) still tracked and inside the true box k = 1, 5, 10 frames later, by the
@@ -47,6 +48,7 @@ LK = {"winSize": (21, 21), "maxLevel": 3,
 SPEED_BINS = (("slow", 0.0, 0.05), ("medium", 0.05, 0.15), ("fast", 0.15, np.inf))
 BOOTSTRAP, RNG_SEED = 200, 7
 NOISE_BLOCK, STILL_DN, NOISE_MAX_DN = 8, 0.5, 6.0  # a block with more change is moving
+FLAT_DN = 4.0  # [DN] a block with more spatial spread is textured
 NOISE_BINS = (("dark", 0, 80), ("mid", 80, 160), ("bright", 160, 256))
 
 
@@ -94,9 +96,12 @@ def temporal_noise(before: np.ndarray, after: np.ndarray) -> dict[str, float]:
     h, w = (before.shape[0] // b) * b, (before.shape[1] // b) * b
     a = before[:h, :w].astype(np.float32)
     d = (after[:h, :w].astype(np.float32) - a).reshape(h // b, b, w // b, b)
-    level = a.reshape(h // b, b, w // b, b).mean(axis=(1, 3))
+    blocks = a.reshape(h // b, b, w // b, b)
+    level = blocks.mean(axis=(1, 3))
     std = d.std(axis=(1, 3)) / np.sqrt(2.0)
-    still = (np.abs(d.mean(axis=(1, 3))) < STILL_DN) & (std < NOISE_MAX_DN)
+    # Still and flat: a textured block that shifts a little would read its texture as noise.
+    still = ((np.abs(d.mean(axis=(1, 3))) < STILL_DN) & (std < NOISE_MAX_DN)
+             & (blocks.std(axis=(1, 3)) < FLAT_DN))
     out = {}
     for name, lo, hi in NOISE_BINS:
         sel = still & (level >= lo) & (level < hi)

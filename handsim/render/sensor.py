@@ -15,12 +15,12 @@ import numpy as np
 TILE_MARGIN = 64
 #: Demosaicing spreads noise over ~1 px and correlates channels.
 NOISE_BLUR_SIGMA, NOISE_CHANNEL_MIX = 0.6, 0.35
-#: Noise by brightness, measured on the real webcam's JPEG frames (temporal noise in still 8x8
-#: grey blocks, as ``handtrack fidelity`` measures it: 0.7 DN in the dark, 1.1 at mid grey, 0.3
-#: in highlights): shot noise grows as sqrt(READ + SHOT * level) [DN^2] and highlights above
-#: KNEE lose it as they near clipping and the pipeline flattens them. ``sigma`` is the curve's
-#: value at mid grey in one channel (1.45 gives the measured 1.1 in grey).
-READ_VAR, SHOT_VAR, KNEE = 0.13, 0.009, 120.0
+#: Noise by brightness, matched to real webcam clips (``handtrack fidelity``: temporal noise in
+#: still, flat 8x8 grey blocks, what is left after the camera's own denoising and compression:
+#: 0.26-0.53 DN in the dark, 0.09-0.54 at mid grey, 0-0.31 in highlights): shot noise grows as
+#: sqrt(READ + SHOT * level) [DN^2] and highlights above KNEE lose it as they near clipping and
+#: the pipeline flattens them. ``sigma`` is the curve's value at mid grey in one channel.
+READ_VAR, SHOT_VAR, KNEE = 0.13, 0.009, 100.0
 MID_GREY = 128.0
 #: Fixed point: the tile holds |noise| x TILE_ONE for unit sigma, the sigma map SIGMA_ONE x DN.
 TILE_ONE, SIGMA_ONE = 32.0, 8.0

@@ -131,8 +131,8 @@ class CameraConfig:
 
     hfov_deg: float = field(default=60.0, metadata=bounded(40, 100))
     # Noise std at mid grey [DN] at gain 1 (darker and clipping pixels get less, as measured on
-    # real webcam frames: 1.1 DN in gray there, 1.45 a channel; see handsim.render.sensor).
-    noise_sigma: float = field(default=1.45, metadata=bounded(0.0, 20.0))
+    # real webcam clips; see handsim.render.sensor).
+    noise_sigma: float = field(default=0.65, metadata=bounded(0.0, 20.0))
     exposure: float = field(default=0.5, metadata=bounded(0.0, 1.0))  # shutter / frame time
     jpeg_quality: int = field(default=0, metadata=bounded(0, 100))  # 0: no compression
     fps: float = field(default=30.0, metadata=bounded(5, 120))
