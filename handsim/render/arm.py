@@ -126,9 +126,11 @@ class ArmLayer:
         # Hand: palm, fingers, webs and thumb, back to front, each edge on the detail canvas,
         # which (with the raised parts' canvas) covers only the hand's box.
         hand_pts = np.vstack([px["palm"], px["fingers"].reshape(-1, 2), px["thumb"]])
-        hx0, hy0 = np.maximum(np.floor(hand_pts.min(0) - margin).astype(int) - (cx0, cy0), 0)
+        ah, aw = alpha.shape
+        hx0, hy0 = np.floor(hand_pts.min(0) - margin).astype(int) - (cx0, cy0)
         hx1, hy1 = np.ceil(hand_pts.max(0) + margin).astype(int) - (cx0, cy0)
-        hx1, hy1 = max(min(hx1, alpha.shape[1]), hx0 + 1), max(min(hy1, alpha.shape[0]), hy0 + 1)
+        hx0, hy0 = min(max(hx0, 0), aw - 1), min(max(hy0, 0), ah - 1)  # off the frame: 1 px
+        hx1, hy1 = max(min(hx1, aw), hx0 + 1), max(min(hy1, ah), hy0 + 1)
         detail = np.full((hy1 - hy0, hx1 - hx0), 128, np.uint8)
         raised = np.zeros_like(detail)
         cvs = Canvases(rgb, alpha, detail, raised, label, parts, corigin, origin,

@@ -82,3 +82,19 @@ def test_long_sleeves_show_no_arm_skin_and_short_sleeves_do(short):
         counts[sleeves] = int((label == ARM_SKIN).sum())
     assert counts["long"] == 0
     assert counts["short"] > 3000
+
+
+def test_a_hand_outside_the_frame_is_drawn_in_its_unclipped_truth_only():
+    # The arm in view, the whole hand past the frame's edge: nothing of the hand is drawn into
+    # the frame, its label canvas still holds it, and drawing does not fail.
+    env = HandTrackingEnv("quick/001")
+    env.reset(seed=1)
+    scene, renderer = env.unwrapped._scene, env.unwrapped._renderer
+    pose = scene.pose
+    far = np.array([0.0, -2.0])  # [m] down the hand plane, far below the frame
+    away = dataclasses.replace(pose, wrist=pose.wrist + far, palm=pose.palm + far,
+                               fingers=pose.fingers + far, thumb=pose.thumb + far)
+    frame = np.zeros((480, 640, 3), np.uint8)
+    layer = renderer.arm.draw(frame, away, (0.0, 0.0), (0, 0))
+    assert (layer.label == HAND).any()
+    assert layer.origin[1] + np.flatnonzero((layer.label == HAND).any(axis=1)).min() >= 480
