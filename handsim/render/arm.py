@@ -28,6 +28,9 @@ from handsim.world.scene import Scene
 
 #: Shading: blur of the height field as a fraction of finger width.
 HEIGHT_SIGMA = 0.45
+#: A part lying over another is rounded again by its own silhouette, at this share of the
+#: hand's shading (on top of the hand's own, full strength would make it look glossy).
+RAISED_SHADING = 0.5
 #: The shading map is computed at 1/SHADING_SCALE resolution (it is smooth).
 SHADING_SCALE = 4
 #: Upper-arm width [m] as seen (a 0.09-0.10 m arm, partly hidden by the torso).
@@ -142,7 +145,8 @@ class ArmLayer:
         hand_light[:] = cv2.multiply(hand_light, detail, scale=1 / 128)
         if raised.any():
             hand_light[:] = cv2.multiply(hand_light, shade_inside(
-                raised, self.light, sigma, self.shading, scale=SHADING_SCALE), scale=1 / 128)
+                raised, self.light, sigma, RAISED_SHADING * self.shading, scale=SHADING_SCALE),
+                scale=1 / 128)
         wrist = cam.project(pose.wrist, d) - corigin
         cv2.multiply(light, skin_texture(self.skin_tex, wrist, alpha.shape), dst=light,
                      scale=1 / 128)
