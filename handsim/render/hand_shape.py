@@ -27,11 +27,6 @@ ARC_POINTS = 9  # points on each rounded end
 _ARC = np.linspace(0.0, 1.0, ARC_POINTS)  # where each rounded end's points lie on its arc
 
 
-def tapered(a: np.ndarray, b: np.ndarray, ra: float, rb: float) -> np.ndarray:
-    """(M, 2) convex polygon: the hull of circles (a, ra) and (b, rb)."""
-    return chain(np.array([a, b], float), np.array([ra, rb], float))[0]
-
-
 def chain(joints: np.ndarray, radii: np.ndarray) -> list[np.ndarray]:
     """The K segments of a chain of K + 1 ``joints`` (px) with ``radii`` at them, each the
     hull of its two joint circles; a segment seen end-on (shorter than its radii differ) is

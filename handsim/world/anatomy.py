@@ -80,16 +80,22 @@ def measured() -> dict[str, dict[str, float]]:
     return tomllib.loads(text)["ratios"]
 
 
-def rig_ratios(posture: str = "open") -> dict[str, float]:
-    """The rig's proportions in ``posture`` (held still), on the same scale as :func:`ratios`,
-    with its proximal phalanges' widths."""
-    from handsim.world.hand_geometry import FINGER_WIDTHS
+def rig_keypoints(posture: str = "open") -> np.ndarray:
+    """(21, 2) keypoints [hand lengths] of a rig placed in ``posture``, fingers up."""
     from handsim.world.posture import POSTURES
     from handsim.world.rig import Rig
 
     rig = Rig(1.0, np.array([0.0, -1.5]), np.array([0.0, 0.0]), np.pi / 2, fps=30.0)
     rig.set_posture_now(POSTURES[posture].vector())
-    kp = rig.pose().keypoints()
+    return rig.pose().keypoints()
+
+
+def rig_ratios(posture: str = "open") -> dict[str, float]:
+    """The rig's proportions in ``posture`` (held still), on the same scale as :func:`ratios`,
+    with its proximal phalanges' widths."""
+    from handsim.world.hand_geometry import FINGER_WIDTHS
+
+    kp = rig_keypoints(posture)
     out = ratios(kp)
     palm = palm_frame(kp)[2]
     for name, width in zip(FINGERS, FINGER_WIDTHS, strict=True):

@@ -12,14 +12,8 @@ import pytest
 from handsim.cli import main
 from handsim.eval import anatomy as ea
 from handsim.world import anatomy
-from handsim.world.posture import POSTURES
-from handsim.world.rig import Rig
 
-
-def _keypoints(posture: str) -> np.ndarray:
-    rig = Rig(1.0, np.array([0.0, -1.5]), np.array([0.0, 0.0]), np.pi / 2, fps=30.0)
-    rig.set_posture_now(POSTURES[posture].vector())
-    return rig.pose().keypoints()
+_keypoints = anatomy.rig_keypoints
 
 
 def test_the_open_rig_lies_inside_the_measured_quartiles_of_every_ratio():
