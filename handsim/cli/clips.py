@@ -106,7 +106,8 @@ def anatomy(ns: argparse.Namespace) -> int:
             raise HandsimError(f"{f} is not a file; give landmark CSVs (detected,x0,y0,...)")
     out = ns.out and outputs.output_file("--out", ns.out, (".toml",))
     if out:
-        outputs.check_distinct({f"LANDMARKS {f}": f for f in files}, {"--out": out})
+        inputs = {f"LANDMARKS #{k}": f for k, f in enumerate(files, 1)}
+        outputs.check_distinct(inputs, {"--out": out})
     measured = an.pooled([an.measure_file(f) for f in files])
     if not measured:
         raise HandsimError("no open hand (all four fingers straight) in the landmark files")
