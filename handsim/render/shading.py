@@ -21,8 +21,9 @@ def shade_map(alpha: np.ndarray, light_dir: np.ndarray, sigma: float, strength: 
     h = cv2.GaussianBlur(alpha.astype(np.float32) * (1 / 255.0), (0, 0), sigma)
     gx = cv2.Sobel(h, cv2.CV_32F, 1, 0, ksize=3)
     gy = cv2.Sobel(h, cv2.CV_32F, 0, 1, ksize=3)
-    # The surface faces up the height gradient; it is lit where that faces the light.
-    k = strength * sigma * 1.2
+    # A dome's surface faces outward, down its height gradient; it is lit where that faces
+    # the light.
+    k = -strength * sigma * 1.2
     facing = cv2.addWeighted(gx, k * float(light_dir[0]), gy, k * float(light_dir[1]), 1.0)
     np.clip(facing, 1 - strength, 1 + strength, out=facing)
     edge = cv2.min(h * (2 * (1 - EDGE_FLOOR)) + EDGE_FLOOR, 1.0)
