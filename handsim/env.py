@@ -13,6 +13,7 @@ from gymnasium import spaces
 
 from handsim.errors import HandsimError
 from handsim.render import truth as gt
+from handsim.render.plate import Plate, load_plate
 from handsim.render.renderer import Renderer
 from handsim.world.camera import FRAME_H, FRAME_W
 from handsim.world.sampling import sample_scenario
@@ -87,6 +88,9 @@ class HandTrackingEnv(gym.Env):
     - `reward`: `"mask"` (default) or `"hull"` (see Rewards).
     - `render_mode`: `None` or `"rgb_array"` (the frame with the ground truth and the last
       action drawn over it).
+    - `plate`: a measured :class:`handsim.render.plate.Plate` to draw over, in place of the
+      scenario's own `scene.plate` (read once, at construction). Over a plate the still part
+      of each frame is the real clip, labelled face in its face box and background elsewhere.
 
     ## Version History
     - v0: initial version. `handsim/HandTrackingRandom-v0` is v0 with `scenario="random"`.
@@ -95,7 +99,8 @@ class HandTrackingEnv(gym.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
 
     def __init__(self, scenario: str | Scenario = DEFAULT_SCENARIO,
-                 render_mode: str | None = None, reward: str = "mask") -> None:
+                 render_mode: str | None = None, reward: str = "mask",
+                 plate: Plate | None = None) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise HandsimError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         if reward not in gt.CRITERIA:
@@ -111,6 +116,10 @@ class HandTrackingEnv(gym.Env):
                                        np.array([FRAME_W, FRAME_H], np.float32), dtype=np.float32)
         self._scene: Scene | None = None
         self._renderer: Renderer | None = None
+        # The plate is read and measured once: it is the same for every episode and seed.
+        self.plate = plate if plate is not None or self.scenario.scene.plate is None \
+            else load_plate(self.scenario.scene)
+        self._live: tuple[np.ndarray, np.ndarray] | None = None
 
     # -- Gymnasium API --------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
@@ -126,8 +135,9 @@ class HandTrackingEnv(gym.Env):
         super().reset(seed=seed)
         if self.random:
             self.scenario = sample_scenario(self.np_random, **(fixed or {}))
-        self._scene = Scene(self.scenario, self.np_random)
-        self._renderer = Renderer(self._scene, self.np_random)
+        self._scene = Scene(self.scenario, self.np_random,
+                            None if self.plate is None else self.plate.track)
+        self._renderer = Renderer(self._scene, self.np_random, self.plate)
         self._truth = None
         self._last_action: np.ndarray | None = None
         obs = self._observe()
@@ -172,6 +182,14 @@ class HandTrackingEnv(gym.Env):
                     (8, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 0), 1, cv2.LINE_AA)
         return img
 
+    def feed(self, frame: np.ndarray, face_box: np.ndarray) -> None:
+        """Over a plate: draw the next observation over this camera ``frame`` (fitted to
+        640x480) with the face at ``face_box`` (x, y, w, h), in place of the plate's own frame
+        (``handtrack track --augment``: the simulated hand over a live webcam)."""
+        if self.plate is None:
+            raise HandsimError("feed() needs an env over a plate (scene.plate, or plate=...)")
+        self._live = (np.asarray(frame, np.uint8), np.asarray(face_box, float))
+
     # -- ground truth ---------------------------------------------------------------------------
     def ground_truth(self) -> tuple[np.ndarray, np.ndarray]:
         """(hand mask (H, W) bool, label image (H, W) uint8) of the current frame, fresh copies."""
@@ -212,7 +230,9 @@ class HandTrackingEnv(gym.Env):
     def _observe(self) -> np.ndarray:
         velocity = self._wrist_velocity_px()
         exposure = self.scenario.camera.exposure
-        frame, layer = self._renderer.render(self.np_random, tuple(velocity * exposure))
+        frame, layer = self._renderer.render(self.np_random, tuple(velocity * exposure),
+                                             self._live)
+        self._live = None
         self._frame, self._layer = frame, layer
         behind = functools.partial(self._renderer.background_crop, layer.head_offset)
         self._truth = gt.hand_truth(layer, behind, frame.shape[:2])

@@ -54,6 +54,17 @@ def port(text: str) -> int:
     return _whole(text, 1, 65535, "a port number from 1 to 65535")
 
 
+def positive_seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = -1.0
+    if not 0 < value <= 3600:
+        raise argparse.ArgumentTypeError(f"must be a number of seconds in (0, 3600], got "
+                                         f"{text!r}")
+    return value
+
+
 def value(text: str):
     """A swept value as typed: an int, a float, or a string."""
     for cast in (int, float):
@@ -112,3 +123,41 @@ def run_options(p: argparse.ArgumentParser) -> None:
                    help="local processes (default) or a Ray cluster (pip install '.[ray]')")
     p.add_argument("--address", default=None,
                    help="with --executor ray: the cluster's HOST:PORT (default: a local Ray)")
+
+
+def frame_range(text: str) -> tuple[int, int]:
+    """``A:B``: plate frames A to B, 0-based, both included."""
+    first, sep, last = text.partition(":")
+    try:
+        lo, hi = int(first), int(last)
+    except ValueError:
+        lo, hi = -1, -1
+    if not sep or lo < 0 or hi < lo:
+        raise argparse.ArgumentTypeError(f"must be FIRST:LAST, 0-based frame indices with "
+                                         f"FIRST <= LAST (both included), got {text!r}")
+    return lo, hi
+
+
+def plate_options(p: argparse.ArgumentParser) -> None:
+    """--plate and --plate-frames: the scenarios over a real clip of a person."""
+    p.add_argument("--plate", default=None, help="draw the hand over this real clip (a video or"
+                   " a folder of frames) of a person with no hand in view")
+    p.add_argument("--plate-frames", type=frame_range, default=None, metavar="A:B",
+                   help="only the plate's frames A to B (0-based, both included)")
+
+
+def over_plate(scenario, ns: argparse.Namespace):
+    """``scenario`` over ``--plate`` (if given), the plate's frames ``--plate-frames``."""
+    from dataclasses import replace
+    from pathlib import Path
+
+    if ns.plate is None:
+        if ns.plate_frames is not None:
+            raise HandsimError("--plate-frames needs --plate (the clip whose frames it picks)")
+        return scenario
+    path = Path(ns.plate)
+    if not path.exists():
+        raise HandsimError(f"--plate {ns.plate} does not exist: give a video or a folder of "
+                           "frames of a person with no hand in view (handtrack record-plate)")
+    scene = replace(scenario.scene, plate=str(path.resolve()), plate_frames=ns.plate_frames)
+    return replace(scenario, scene=scene)

@@ -21,9 +21,13 @@ def render(ns: argparse.Namespace) -> int:
             "--keypoints": ns.keypoints and outputs.output_file("--keypoints", ns.keypoints,
                                                                 (".csv",)),
             "--frames": ns.frames and outputs.empty_folder("--frames", ns.frames)}
+    from handsim.world.scenario import load_scenario
+
     scenario = Path(ns.scenario)
-    outputs.check_distinct({"SCENARIO": scenario if scenario.is_file() else None}, outs)
-    env = HandTrackingEnv(scenario=ns.scenario)
+    sc = a.over_plate(load_scenario(ns.scenario), ns)
+    outputs.check_distinct({"SCENARIO": scenario if scenario.is_file() else None,
+                            "the plate": sc.scene.plate and Path(sc.scene.plate)}, outs)
+    env = HandTrackingEnv(scenario=sc)
     seed = env.scenario.seed if ns.seed is None else ns.seed
     with a.progress(env.scenario.frames, env.scenario.name) as bar:
         summary = render_clip(env, seed, outs["--out"], outs["--truth"], outs["--preview"],
@@ -63,7 +67,7 @@ def fidelity(ns: argparse.Namespace) -> int:
     out = ns.out and outputs.output_folder("--out", ns.out)
     if out:
         outputs.check_distinct({"--real": real_dir}, {"--out": out})
-    _, scenarios = load_suite(ns.suite)
+    scenarios = [a.over_plate(s, ns) for s in load_suite(ns.suite)[1]]
     sim: dict[str, list[float]] = {}
     with a.progress(sum(s.frames for s in scenarios), f"fidelity {ns.suite}") as bar:
         for sc in scenarios:
@@ -147,6 +151,7 @@ def add_parsers(sub) -> None:
     r = sub.add_parser("render", help="render a scenario to a video with ground truth")
     r.add_argument("scenario", help="a shipped name (quick/001, table1/011-3) or a .toml path")
     r.add_argument("--seed", type=a.seed, default=None, help="episode seed (default: the file's)")
+    a.plate_options(r)
     r.add_argument("--out", required=True, help="output video (.mp4)")
     r.add_argument("--truth", required=True, help="output ground truth (.csv)")
     r.add_argument("--preview", default=None, help="output contact sheet (.png)")
@@ -160,6 +165,7 @@ def add_parsers(sub) -> None:
                        "simulated suite and on real clips")
     f.add_argument("--suite", default="quick", help="quick, table1, extra, or a folder of .toml")
     f.add_argument("--real", required=True, help="a folder of real clips, each with its truth")
+    a.plate_options(f)
     f.add_argument("--json", action="store_true", help="print one JSON object")
     f.add_argument("--out", default=None, help="also write fidelity.json and fidelity.png here")
     f.set_defaults(func=fidelity)

@@ -22,21 +22,20 @@ def track(ns: argparse.Namespace) -> int:
     source = Path(ns.source)
     outs = {"--out": outputs.output_file("--out", ns.out),
             "--video": ns.video and outputs.output_file("--video", ns.video, (".mp4",))}
-    outputs.check_distinct({"--source": source if source.exists() else None}, outs)
+    augment = Path(ns.augment) if ns.augment else None
+    outputs.check_distinct({"--source": source if source.exists() else None,
+                            "--augment": augment if augment and augment.is_file() else None},
+                           outs)
     params = a.tracker_params(ns.params, [ns.tracker], single=True).get(ns.tracker, {})
     try:
         init = parse_init(ns.init)
-        view = None
-        if ns.view:
-            from tracker.live.view import ViewServer
-
-            try:
-                view = ViewServer(ns.host, ns.port)
-            except OSError as exc:
-                raise HandsimError(f"cannot serve the view on {ns.host}:{ns.port}: "
-                                   f"{exc.strerror}; try --port") from None
-            print(f"live view: {view.url}", flush=True)
+        if ns.augment and ns.init != "auto":
+            raise HandsimError("--augment starts the tracker on the simulated hand's true box;"
+                               " leave out --init")
+        view = _view(ns)
         try:
+            if ns.augment:
+                return _augmented(ns, outs, params, view)
             summary = track(ns.source, outs["--out"], ns.tracker, init, outs["--video"],
                             view, params=params, announce=lambda s: print(s, flush=True))
         finally:
@@ -46,6 +45,66 @@ def track(ns: argparse.Namespace) -> int:
         raise HandsimError(str(exc)) from None
     print(summary.line())
     return a.EXIT_INTERRUPTED if summary.interrupted else 0
+
+
+def _view(ns: argparse.Namespace):
+    if not ns.view:
+        return None
+    from tracker.live.view import ViewServer
+
+    try:
+        view = ViewServer(ns.host, ns.port)
+    except OSError as exc:
+        raise HandsimError(f"cannot serve the view on {ns.host}:{ns.port}: {exc.strerror}; "
+                           "try --port") from None
+    print(f"live view: {view.url}", flush=True)
+    return view
+
+
+def _augmented(ns: argparse.Namespace, outs: dict, params: dict, view) -> int:
+    """``track --augment``: the scenario's hand over the source, scored against exact truth."""
+    import cv2
+
+    from handsim.eval.augment import augment
+    from handsim.eval.clip import open_video
+    from handsim.world.scenario import load_scenario
+    from tracker.live.sources import open_source
+
+    scenario = load_scenario(ns.augment)
+    src = open_source(ns.source)
+    writer = partial = None
+    try:
+        print(src.describe(), flush=True)
+        publish = []
+        if view is not None:
+            publish.append(view.publish)
+        if outs["--video"] is not None:
+            partial = outs["--video"].with_name(f".{outs['--video'].stem}.partial.mp4")
+            writer = open_video(partial, src.fps, (640, 480))
+            publish.append(lambda img: writer.write(cv2.cvtColor(img, cv2.COLOR_RGB2BGR)))
+        run = augment(src.frames(), src.fps, src.describe(), scenario, outs["--out"],
+                      ns.tracker, params, ns.seed,
+                      (lambda img: [f(img) for f in publish]) if publish else None,
+                      realtime=view is not None and src.kind != "camera")
+        if writer is not None:
+            writer.release()
+            writer = None
+            partial.replace(outs["--video"])
+    finally:
+        src.close()
+        if writer is not None:
+            writer.release()
+        if partial is not None:
+            partial.unlink(missing_ok=True)
+    lost = "never lost" if run["lost_at"] is None else f"lost at frame {run['lost_at']} " \
+        f"({run['lost_cause']})"
+    print(f"{scenario.name} over {src.name}: {run['frames']} frames"
+          f"{' (interrupted)' if run['interrupted'] else ''}; {ns.tracker} tracked "
+          f"{run['tracked_frames']} frames from frame {run['start']}, {lost}; on the hand in "
+          f"{run['on_hand_fraction']:.1%} of judged frames, precision at 20 px "
+          f"{run['precision_20px']:.2f}; wrote {outs['--out']}"
+          + (f", {outs['--video']}" if outs["--video"] else ""))
+    return a.EXIT_INTERRUPTED if run["interrupted"] else 0
 
 
 def score(ns: argparse.Namespace) -> int:
@@ -62,6 +121,38 @@ def score(ns: argparse.Namespace) -> int:
     return 0
 
 
+def record_plate(ns: argparse.Namespace) -> int:
+    import sys
+
+    from handsim.eval import recording
+    from tracker.live.sources import SourceError, open_source
+
+    out = outputs.empty_folder("--out", ns.out)
+    source = Path(ns.source)
+    outputs.check_distinct({"--source": source if source.exists() else None}, {"--out": out})
+    if out.is_dir():
+        out.rmdir()  # empty: the finished recording is renamed onto its name
+    try:
+        src = open_source(ns.source)
+    except SourceError as exc:
+        raise HandsimError(str(exc)) from None
+    try:
+        print(src.describe(), flush=True)
+        count = max(int(round(ns.seconds * src.fps)), 1)
+        with a.progress(count, "record-plate") as bar:
+            n = recording.record(src.frames(), count, out, bar.update)
+    finally:
+        src.close()
+    found = recording.check(recording.read_back(out))
+    for line in found.warnings():
+        print(f"handtrack: warning: {line}", file=sys.stderr)
+    verdict = "checked: one face, no moving hand" if not found.warnings() else \
+        "check the warnings above"
+    print(f"wrote {n} frames ({n / src.fps:.1f} s) to {out}; {verdict}; use it as --plate {out}"
+          f" or [scene] plate = \"{out}\"")
+    return 0
+
+
 def add_parsers(sub) -> None:
     import tracker
 
@@ -73,10 +164,21 @@ def add_parsers(sub) -> None:
     t.add_argument("--init", default="auto", help="x,y,w,h or auto (hold a hand in the box)")
     t.add_argument("--out", required=True, help="trajectory CSV, written as it goes")
     t.add_argument("--video", default=None, help="also write an annotated video (.mp4)")
+    t.add_argument("--augment", default=None, metavar="SCENARIO",
+                   help="draw this scenario's simulated hand over the source (its first second "
+                   "is the plate) and score the tracker on it against exact truth")
+    t.add_argument("--seed", type=a.seed, default=None,
+                   help="with --augment: the episode seed (default: the scenario's)")
     t.add_argument("--view", action="store_true", help="serve a live view over HTTP")
     t.add_argument("--host", default="127.0.0.1", help="view address (default: loopback)")
     t.add_argument("--port", type=a.port, default=8765, help="view port (default: 8765)")
     t.set_defaults(func=track)
+    r = sub.add_parser("record-plate", help="record a plate: you at your desk, no hand in view")
+    r.add_argument("--source", required=True, help="0, /dev/video0, clip.mp4 or frames_dir/")
+    r.add_argument("--seconds", type=a.positive_seconds, default=10.0,
+                   help="how long to record (default: 10)")
+    r.add_argument("--out", required=True, help="a new folder for the frames (PNG)")
+    r.set_defaults(func=record_plate)
     s = sub.add_parser("score", help="score a tracker on an annotated clip")
     s.add_argument("--video", required=True, help="clip.mp4 or frames_dir/")
     s.add_argument("--truth", required=True, help="truth.csv (ours) or groundtruth_rect.txt")

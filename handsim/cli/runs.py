@@ -13,7 +13,20 @@ from handsim.errors import HandsimError
 from handsim.eval import outputs
 
 
-def _suite_frames(suite: str) -> int:
+def _suite_over_plate(ns: argparse.Namespace):
+    """The suite to run and its name: ``--suite`` as given, or its scenarios over ``--plate``
+    (named ``SUITE over PLATE``, so that its results are another run's)."""
+    if ns.plate is None:
+        a.over_plate(None, ns)  # --plate-frames alone is a mistake
+        return ns.suite, ns.suite
+    from handsim.eval.bench import load_suite
+
+    scenarios = [a.over_plate(s, ns) for s in load_suite(ns.suite)[1]]
+    frames = "" if ns.plate_frames is None else "[{}:{}]".format(*ns.plate_frames)
+    return scenarios, f"{ns.suite} over {Path(ns.plate).name}{frames}"
+
+
+def _suite_frames(suite) -> int:
     from handsim.eval.bench import load_suite
 
     return sum(s.frames for s in load_suite(suite)[1])
@@ -58,7 +71,7 @@ def bench(ns: argparse.Namespace) -> int:
     params = a.tracker_params(ns.params, trackers)
     run_kwargs = _run_kwargs(ns)
     baseline_path = Path(ns.baseline) if ns.baseline else None
-    out = _run_folder(ns, {"--baseline": baseline_path})
+    out = _run_folder(ns, {"--baseline": baseline_path, "--plate": ns.plate and Path(ns.plate)})
     if ns.junit:
         out.mkdir(parents=True, exist_ok=True)  # the report may go inside it (--junit out/r.xml)
     junit = ns.junit and outputs.output_file("--junit", ns.junit, (".xml",))
@@ -66,9 +79,10 @@ def bench(ns: argparse.Namespace) -> int:
                            {"--out results": out / results.RESULTS, "--junit": junit})
     baseline = results.read(baseline_path) if baseline_path else None
     start = time.perf_counter()
-    with a.progress(_suite_frames(ns.suite) * ns.seeds, f"bench {ns.suite}") as bar:
-        res = bench(ns.suite, trackers, ns.jobs, out, ns.resume, params, progress=bar.update,
-                    force=ns.force, **run_kwargs)
+    suite, label = _suite_over_plate(ns)
+    with a.progress(_suite_frames(suite) * ns.seeds, f"bench {label}") as bar:
+        res = bench(suite, trackers, ns.jobs, out, ns.resume, params, progress=bar.update,
+                    force=ns.force, name=label, **run_kwargs)
     elapsed = time.perf_counter() - start
     for name, plot in ((results.TABLE2_PNG, report.plot_table2),
                        (results.PRECISION_PNG, report.plot_precision)):
@@ -170,6 +184,7 @@ def add_parsers(sub) -> None:
     b.add_argument("--tolerance", type=a.non_negative, default=0,
                    help="tracked frames a total or a type may drop without failing (default 0)")
     b.add_argument("--junit", default=None, help="also write a JUnit XML report (.xml)")
+    a.plate_options(b)
     b.set_defaults(func=bench)
     w = sub.add_parser("sweep", help="one tracker parameter over values (the paper's Figure 3)")
     w.add_argument("tracker", help="a tracker name or import path, such as htfoa")

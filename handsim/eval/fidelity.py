@@ -39,6 +39,8 @@ from collections.abc import Iterable, Mapping
 import cv2
 import numpy as np
 
+from handsim.render.sensor import temporal_noise
+
 MEASURE_WIDTH = 640  # [px] every frame is fitted to this width before measuring
 BLUR_MIN_SPEED = 2.0  # [px/frame] frames slower than this give no blur sample
 CORNER_QUALITY, CORNER_DISTANCE = 0.01, 3
@@ -47,9 +49,6 @@ LK = {"winSize": (21, 21), "maxLevel": 3,
       "criteria": (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 20, 0.03)}
 SPEED_BINS = (("slow", 0.0, 0.05), ("medium", 0.05, 0.15), ("fast", 0.15, np.inf))
 BOOTSTRAP, RNG_SEED = 200, 7
-NOISE_BLOCK, STILL_DN, NOISE_MAX_DN = 8, 0.5, 6.0  # a block with more change is moving
-FLAT_DN = 4.0  # [DN] a block with more spatial spread is textured
-NOISE_BINS = (("dark", 0, 80), ("mid", 80, 160), ("bright", 160, 256))
 
 
 def _inner(box, shape) -> tuple[int, int, int, int] | None:
@@ -88,26 +87,6 @@ def blur_length(gray: np.ndarray, direction: np.ndarray) -> float:
     along = float(np.std(gx * dx + gy * dy))
     across = float(np.std(-gx * dy + gy * dx))
     return max((across / max(along, 1e-6)) ** 2 - 1.0, 0.0)
-
-
-def temporal_noise(before: np.ndarray, after: np.ndarray) -> dict[str, float]:
-    """Median temporal noise [DN] of the still blocks of two grey frames, by grey level."""
-    b = NOISE_BLOCK
-    h, w = (before.shape[0] // b) * b, (before.shape[1] // b) * b
-    a = before[:h, :w].astype(np.float32)
-    d = (after[:h, :w].astype(np.float32) - a).reshape(h // b, b, w // b, b)
-    blocks = a.reshape(h // b, b, w // b, b)
-    level = blocks.mean(axis=(1, 3))
-    std = d.std(axis=(1, 3)) / np.sqrt(2.0)
-    # Still and flat: a textured block that shifts a little would read its texture as noise.
-    still = ((np.abs(d.mean(axis=(1, 3))) < STILL_DN) & (std < NOISE_MAX_DN)
-             & (blocks.std(axis=(1, 3)) < FLAT_DN))
-    out = {}
-    for name, lo, hi in NOISE_BINS:
-        sel = still & (level >= lo) & (level < hi)
-        if sel.any():
-            out[name] = float(np.median(std[sel]))
-    return out
 
 
 def fit_width(frame: np.ndarray, *boxes):

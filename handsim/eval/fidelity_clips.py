@@ -11,29 +11,21 @@ from pathlib import Path
 
 import numpy as np
 
-from handsim.eval.fidelity import fit_width
+from handsim.render.faces import FaceCascade
 
 
 class FaceFinder:
-    """Face boxes from scikit-image's LBP frontal-face cascade, searched on every ``every``-th
-    frame (0.04 s each) and held between them; the largest face wins."""
+    """Face boxes searched on every ``every``-th frame (:class:`FaceCascade`) and held
+    between them."""
 
     def __init__(self, every: int = 10) -> None:
-        from skimage import data
-        from skimage.feature import Cascade
-
-        self.cascade = Cascade(data.lbp_frontal_face_cascade_filename())
+        self.cascade = FaceCascade()
         self.every, self.k, self.found = every, 0, None
 
     def __call__(self, frame: np.ndarray) -> np.ndarray | None:
         if self.k % self.every == 0:
-            small, _ = fit_width(frame)
-            s = frame.shape[1] / small.shape[1]
-            hits = self.cascade.detect_multi_scale(small, scale_factor=1.2, step_ratio=1,
-                                                   min_size=(40, 40), max_size=(400, 400))
-            if hits:
-                h = max(hits, key=lambda d: d["width"] * d["height"])
-                self.found = np.array([h["c"], h["r"], h["width"], h["height"]], float) * s
+            found = self.cascade.find(frame)
+            self.found = found if found is not None else self.found
         self.k += 1
         return self.found
 

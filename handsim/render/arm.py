@@ -33,6 +33,8 @@ HEIGHT_SIGMA = 0.45
 RAISED_SHADING = 0.5
 #: The shading map is computed at 1/SHADING_SCALE resolution (it is smooth).
 SHADING_SCALE = 4
+#: A sleeve is a little darker than the shirt's front (turned from the light).
+SLEEVE_SHADE = 0.92
 #: Upper-arm width [m] as seen (a 0.09-0.10 m arm, partly hidden by the torso).
 UPPER_ARM_WIDTH_M = 0.075
 
@@ -52,7 +54,8 @@ class LayerTruth:
 class ArmLayer:
     """Draws the user's arm and hand for one episode: colours, sleeves and skin detail fixed."""
 
-    def __init__(self, scene: Scene, tone: np.ndarray, rng: np.random.Generator) -> None:
+    def __init__(self, scene: Scene, tone: np.ndarray, rng: np.random.Generator,
+                 shirt_rgb: np.ndarray | None = None) -> None:
         sc = scene.scenario
         self.scene = scene
         self.width, self.height = scene.camera.width, scene.camera.height
@@ -61,12 +64,20 @@ class ArmLayer:
         self.skin_tex = textures.skin_detail(SKIN_TILE, rng, colour=False)
         self.colours = {name: tuple(float(v) for v in skin.region(tone, name)) + (255.0,)
                         for name in ("palm", "back", "forearm", "nail", "tip")}
-        sleeve = np.asarray(sc.person.shirt_rgb, np.float64) * 0.92
+        shirt = sc.person.shirt_rgb if shirt_rgb is None else shirt_rgb
+        sleeve = np.asarray(shirt, np.float64) * SLEEVE_SHADE
         self.colours["sleeve"] = (*map(float, sleeve), 255.0)
         self.sleeve = sc.sleeve_fraction  # 0 short, 1 long, between: where it ends
+        self.cover: tuple[tuple[int, int], np.ndarray] | None = None
 
-    def draw(self, frame: np.ndarray, pose: HandPose, blur_px, head_offset) -> LayerTruth:
-        """Draw the arm and hand into ``frame`` in place; their labels, unclipped."""
+    def draw(self, frame: np.ndarray, pose: HandPose, blur_px, head_offset,
+             gains: np.ndarray | None = None) -> LayerTruth:
+        """Draw the arm and hand into ``frame`` in place; their labels, unclipped.
+
+        ``gains`` (3,): the layer's own exposure and white balance (over a plate, whose
+        pixels keep theirs). Afterwards :attr:`cover` is the (x, y) and alpha of what was
+        composited, for effects that apply to the layer only.
+        """
         cam, lay = self.scene.camera, self.scene.layout
         d = lay.hand_depth_m
         s = lay.hand_scale
@@ -152,10 +163,13 @@ class ArmLayer:
                      scale=1 / 128)
         cv2.multiply(rgb, cv2.cvtColor(light, cv2.COLOR_GRAY2RGB), dst=rgb, scale=1 / 128)
         cast_shadow(frame, alpha[hy0:hy1, hx0:hx1], (cx0 + hx0, cy0 + hy0), self.light, L * s)
+        if gains is not None:  # premultiplied colour: a per-channel gain commutes with alpha
+            cv2.transform(rgb, np.diag(gains).astype(np.float32), dst=rgb)
         shift = (0, 0)
         if math.hypot(*blur_px) >= BLUR_MIN_PX:
             rgb, alpha, shift = motion_blur(rgb, alpha, *blur_px)
         composite_clipped(frame, rgb, alpha, (cx0 + shift[0], cy0 + shift[1]))
+        self.cover = ((cx0 + shift[0], cy0 + shift[1]), alpha)
         keypoints = np.vstack([px["wrist"][None], px["thumb"], px["fingers"].reshape(-1, 2)])
         return LayerTruth((int(x0), int(y0)), label, head_offset, keypoints, parts)
 

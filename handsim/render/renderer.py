@@ -1,8 +1,13 @@
-"""Frames: the static layers composed once, the moving arm and hand drawn every frame.
+"""Frames: the still layers composed once, the moving arm and hand drawn every frame.
 
 Per frame the still layers with the head at its offset are copied (:mod:`~handsim.render.static`),
 the arm and hand are drawn over them (:mod:`~handsim.render.arm`), then the frame is mapped
 through the light's colour and gain and gets sensor noise (:mod:`~handsim.render.sensor`).
+
+Over a plate (:mod:`~handsim.render.plate`) the still layers are the plate's frame, which keeps
+its own camera's exposure, noise and compression: the arm and hand take the plate's exposure
+and white balance near the face, then its noise level and the scenario's compression, on their
+own pixels only. The scenario's lighting timeline does not apply: the plate's light is real.
 """
 
 from __future__ import annotations
@@ -14,42 +19,107 @@ import numpy as np
 
 from handsim.render import sensor, skin
 from handsim.render.arm import ArmLayer, LayerTruth
+from handsim.render.labels import FACE_SKIN
+from handsim.render.plate import Plate
 from handsim.render.static import StaticLayers
 from handsim.world.scene import Scene
+
+
+class PlateBackdrop:
+    """A plate as the still layers: the frame it shows now, labelled face in the face box."""
+
+    def __init__(self, plate: Plate) -> None:
+        self.plate = plate
+        self.show(0)
+
+    def show(self, index: int, frame: np.ndarray | None = None,
+             face: np.ndarray | None = None) -> None:
+        """Show plate frame ``index``, or a given ``frame`` and ``face`` box (a live camera's)."""
+        self.index = index
+        self.rgb = self.plate.frames[index] if frame is None else frame
+        self.face = self.plate.track.faces[index] if face is None else np.asarray(face, float)
+
+    def labels(self, x0: int, y0: int, x1: int, y1: int) -> np.ndarray:
+        """Labels in [x0, x1) x [y0, y1): face inside the face box, background elsewhere."""
+        out = np.zeros((y1 - y0, x1 - x0), np.uint8)
+        fx, fy, fw, fh = (int(round(v)) for v in self.face)
+        ix0, iy0 = max(fx, x0) - x0, max(fy, y0) - y0
+        ix1, iy1 = min(fx + fw, x1) - x0, min(fy + fh, y1) - y0
+        if ix1 > ix0 and iy1 > iy0:
+            out[iy0:iy1, ix0:ix1] = FACE_SKIN
+        return out
 
 
 class Renderer:
     """Draws the frames of one episode of a :class:`~handsim.world.scene.Scene`."""
 
-    def __init__(self, scene: Scene, rng: np.random.Generator) -> None:
+    def __init__(self, scene: Scene, rng: np.random.Generator, plate: Plate | None = None
+                 ) -> None:
         sc = scene.scenario
         self.scene = scene
         self.height, self.width = scene.camera.height, scene.camera.width
         tone = skin.draw_tone(sc.person.skin_rgb, rng)
-        self.static = StaticLayers(scene, tone, rng)
-        self.arm = ArmLayer(scene, tone, rng)
-        self.noise = sensor.NoiseTile(sc.camera.noise_sigma / math.sqrt(max(sc.lighting.gain,
-                                                                              0.1)),
-                                      self.height, self.width, rng)
+        self.backdrop = PlateBackdrop(plate) if plate is not None else None
+        own = plate is not None and sc.scene.plate_skin  # the plate's person's own arm
+        if own and plate.skin_rgb is not None:
+            tone = plate.skin_rgb
+        self.static = StaticLayers(scene, tone, rng) if plate is None else None
+        self.arm = ArmLayer(scene, tone, rng, plate.shirt_rgb if own else None)
+        sigma = sc.camera.noise_sigma / math.sqrt(max(sc.lighting.gain, 0.1))
+        if plate is not None:
+            sigma = plate.noise_sigma if plate.noise_sigma is not None else sc.camera.noise_sigma
+        self.noise = sensor.NoiseTile(sigma, self.height, self.width, rng)
 
-    def render(self, rng: np.random.Generator, blur_px: tuple[float, float]
+    def render(self, rng: np.random.Generator, blur_px: tuple[float, float],
+               live: tuple[np.ndarray, np.ndarray] | None = None
                ) -> tuple[np.ndarray, LayerTruth]:
-        """The current frame of the scene (RGB uint8) and its moving layer's labels."""
+        """The current frame of the scene (RGB uint8) and its moving layer's labels.
+
+        ``live`` (frame, face box): over a plate, show this camera frame in place of the
+        plate's own (``handtrack track --augment``).
+        """
+        if self.backdrop is not None:
+            return self._over_plate(rng, blur_px, live)
         sc = self.scene
         offset = sc.head_offset_px()
         sl, head_rgb, _ = self.static.head_roi(offset)
         frame = self.static.base.copy()
         frame[sl] = head_rgb
-        truth = self.arm.draw(frame, sc.pose, blur_px, offset)
+        truth = self._arm(frame, blur_px, offset)
         m = np.diag(sc.lighting.gains(min(sc.frame, sc.last_frame))).astype(np.float32)
         cv2.transform(frame, m, dst=frame)
         self.noise.apply(frame, rng)
         q = sc.scenario.camera.jpeg_quality
         return (sensor.jpeg(frame, q) if q else frame), truth
 
+    def _over_plate(self, rng, blur_px, live) -> tuple[np.ndarray, LayerTruth]:
+        sc, bd = self.scene, self.backdrop
+        k = sc.plate_frame()
+        bd.show(k, *(live or (None, None)))
+        frame = bd.rgb.copy()
+        truth = self._arm(frame, blur_px, (0, 0), bd.plate.gains[k] if live is None else None)
+        if self.arm.cover is not None:
+            self.noise.apply(frame, rng, self.arm.cover)
+            if sc.scenario.camera.jpeg_quality:
+                sensor.jpeg_cover(frame, sc.scenario.camera.jpeg_quality, self.arm.cover)
+        return frame, truth
+
+    def _arm(self, frame, blur_px, offset, gains=None) -> LayerTruth:
+        """The arm and hand drawn into ``frame`` (``scene.hand = false``: left out)."""
+        sc = self.scene
+        self.arm.cover = None
+        if sc.scenario.scene.hand:
+            return self.arm.draw(frame, sc.pose, blur_px, offset, gains)
+        keypoints = sc.camera.project(sc.pose.keypoints(), sc.layout.hand_depth_m)
+        empty = np.zeros((1, 1), np.uint8)
+        return LayerTruth((0, 0), empty, offset, keypoints, empty)
+
     def background_crop(self, head_offset: tuple[int, int], x0: int, y0: int, x1: int,
                         y1: int) -> np.ndarray:
-        """Labels of the static layers in the box [x0, x1) x [y0, y1), head at its offset."""
+        """Labels of the still layers in the box [x0, x1) x [y0, y1), head at its offset (over
+        a plate: of the plate frame shown now)."""
+        if self.backdrop is not None:
+            return self.backdrop.labels(x0, y0, x1, y1)
         return self.static.labels(head_offset, x0, y0, x1, y1)
 
     def label_image(self, truth: LayerTruth) -> np.ndarray:
@@ -65,4 +135,4 @@ class Renderer:
         return label
 
 
-__all__ = ["Renderer", "LayerTruth"]
+__all__ = ["Renderer", "LayerTruth", "PlateBackdrop"]

@@ -22,6 +22,11 @@ NOISE_BLUR_SIGMA, NOISE_CHANNEL_MIX = 0.6, 0.35
 #: the pipeline flattens them. ``sigma`` is the curve's value at mid grey in one channel.
 READ_VAR, SHOT_VAR, KNEE = 0.13, 0.009, 100.0
 MID_GREY = 128.0
+#: Measuring noise: temporal change in still (mean change under STILL_DN, std under
+#: NOISE_MAX_DN), flat (spatial spread under FLAT_DN) blocks, by grey level.
+NOISE_BLOCK, STILL_DN, NOISE_MAX_DN = 8, 0.5, 6.0
+FLAT_DN = 4.0
+NOISE_BINS = (("dark", 0, 80), ("mid", 80, 160), ("bright", 160, 256))
 #: Fixed point: the tile holds |noise| x TILE_ONE for unit sigma, the sigma map SIGMA_ONE x DN.
 TILE_ONE, SIGMA_ONE = 32.0, 8.0
 
@@ -51,17 +56,56 @@ class NoiseTile:
         lut = np.round(sigma_curve(np.arange(256), sigma) * SIGMA_ONE)
         self.lut = np.clip(lut, 0, 255).astype(np.uint8)
 
-    def apply(self, frame: np.ndarray, rng: np.random.Generator) -> None:
-        """Add the noise to ``frame`` in place, at a random offset."""
+    def apply(self, frame: np.ndarray, rng: np.random.Generator, cover=None) -> None:
+        """Add the noise to ``frame`` in place, at a random offset; with ``cover`` ((x, y),
+        alpha), only where that layer covers the frame (a plate keeps its own camera's)."""
         if self.sigma <= 0:
             return
         oy, ox = rng.integers(0, TILE_MARGIN, 2)
-        sl = np.s_[oy:oy + self.height, ox:ox + self.width]
-        level = cv2.cvtColor(cv2.LUT(cv2.cvtColor(frame, cv2.COLOR_RGB2GRAY), self.lut),
+        box = _cover_box(cover, frame.shape) if cover is not None else (0, 0, self.width,
+                                                                          self.height)
+        if box is None:
+            return
+        x0, y0, x1, y1 = box
+        target = frame[y0:y1, x0:x1]
+        out = target if cover is None else target.copy()
+        sl = np.s_[oy + y0:oy + y1, ox + x0:ox + x1]
+        level = cv2.cvtColor(cv2.LUT(cv2.cvtColor(out, cv2.COLOR_RGB2GRAY), self.lut),
                              cv2.COLOR_GRAY2RGB)
         scale = 1.0 / (TILE_ONE * SIGMA_ONE)
-        cv2.add(frame, cv2.multiply(self.pos[sl], level, scale=scale), dst=frame)
-        cv2.subtract(frame, cv2.multiply(self.neg[sl], level, scale=scale), dst=frame)
+        cv2.add(out, cv2.multiply(self.pos[sl], level, scale=scale), dst=out)
+        cv2.subtract(out, cv2.multiply(self.neg[sl], level, scale=scale), dst=out)
+        if cover is not None:
+            np.copyto(target, out, where=_cover_mask(cover, box)[..., None])
+
+
+def _cover_box(cover, shape) -> tuple[int, int, int, int] | None:
+    """The frame box (x0, y0, x1, y1) a layer at ((x, y), alpha) covers, or None."""
+    (x, y), alpha = cover
+    x0, y0 = max(x, 0), max(y, 0)
+    x1, y1 = min(x + alpha.shape[1], shape[1]), min(y + alpha.shape[0], shape[0])
+    return (x0, y0, x1, y1) if x1 > x0 and y1 > y0 else None
+
+
+def _cover_mask(cover, box) -> np.ndarray:
+    (x, y), alpha = cover
+    x0, y0, x1, y1 = box
+    return alpha[y0 - y:y1 - y, x0 - x:x1 - x] > 0
+
+
+def jpeg_cover(frame: np.ndarray, quality: int, cover) -> None:
+    """Compress only what a layer at ``cover`` ((x, y), alpha) covers, in place: the box
+    around it, aligned to JPEG's 8x8 blocks, is round-tripped and its covered pixels kept."""
+    box = _cover_box(cover, frame.shape)
+    if box is None:
+        return
+    x0, y0, x1, y1 = box
+    bx0, by0 = x0 // 8 * 8, y0 // 8 * 8
+    bx1, by1 = min(-(-x1 // 8) * 8, frame.shape[1]), min(-(-y1 // 8) * 8, frame.shape[0])
+    crop = frame[by0:by1, bx0:bx1]
+    mask = np.zeros(crop.shape[:2], bool)
+    mask[y0 - by0:y1 - by0, x0 - bx0:x1 - bx0] = _cover_mask(cover, box)
+    np.copyto(crop, jpeg(np.ascontiguousarray(crop), quality), where=mask[..., None])
 
 
 def jpeg(frame: np.ndarray, quality: int) -> np.ndarray:
@@ -69,3 +113,23 @@ def jpeg(frame: np.ndarray, quality: int) -> np.ndarray:
     ok, buf = cv2.imencode(".jpg", cv2.cvtColor(frame, cv2.COLOR_RGB2BGR),
                            [cv2.IMWRITE_JPEG_QUALITY, int(quality)])
     return cv2.cvtColor(cv2.imdecode(buf, cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB)
+
+
+def temporal_noise(before: np.ndarray, after: np.ndarray) -> dict[str, float]:
+    """Median temporal noise [DN] of the still blocks of two grey frames, by grey level."""
+    b = NOISE_BLOCK
+    h, w = (before.shape[0] // b) * b, (before.shape[1] // b) * b
+    a = before[:h, :w].astype(np.float32)
+    d = (after[:h, :w].astype(np.float32) - a).reshape(h // b, b, w // b, b)
+    blocks = a.reshape(h // b, b, w // b, b)
+    level = blocks.mean(axis=(1, 3))
+    std = d.std(axis=(1, 3)) / np.sqrt(2.0)
+    # Still and flat: a textured block that shifts a little would read its texture as noise.
+    still = ((np.abs(d.mean(axis=(1, 3))) < STILL_DN) & (std < NOISE_MAX_DN)
+             & (blocks.std(axis=(1, 3)) < FLAT_DN))
+    out = {}
+    for name, lo, hi in NOISE_BINS:
+        sel = still & (level >= lo) & (level < hi)
+        if sel.any():
+            out[name] = float(np.median(std[sel]))
+    return out

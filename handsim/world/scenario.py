@@ -151,9 +151,23 @@ class SceneConfig:
     clutter: int = field(default=6, metadata=bounded(0, 20))
     distance_m: float = field(default=0.75, metadata=bounded(0.5, 1.2))  # camera to face
     hand_forward_m: float = field(default=0.10, metadata=bounded(0.0, 0.35))  # hand before face
+    hand: bool = True  # false: the scene without the arm and hand (a synthetic plate)
+    #: A real clip (video or frame folder) in place of everything drawn but the arm and hand;
+    #: see :mod:`handsim.render.plate`. Coordinates below are in the plate fitted to 640x480.
+    plate: str | None = None
+    plate_frames: tuple[int, int] | None = field(default=None,
+                                                 metadata=bounded(0, 10**7, ordered=True))
+    face_box: tuple[float, float, float, float] | None = field(default=None,
+                                                               metadata=bounded(0, 10**4))
+    shoulder: tuple[float, float] | None = field(default=None, metadata=bounded(-10**4, 10**4))
+    plate_skin: bool = True  # the arm is the plate's person's: their skin and shirt
+    plate_light_deg: float | None = field(default=None, metadata=bounded(-360, 360))
 
     def __post_init__(self) -> None:
         check_fields(self)
+        if self.face_box is not None and min(self.face_box[2:]) < 8:
+            raise ScenarioError(f"'scene.face_box' is [x, y, w, h] with w and h of at least 8 "
+                                f"px, got {list(self.face_box)}")
 
 
 @dataclass(frozen=True)
@@ -301,7 +315,8 @@ def load_scenario(spec: str | Path | Scenario) -> Scenario:
     if path.suffix == ".toml" or path.exists():
         if not path.is_file():
             raise ScenarioError(f"scenario file {str(path)!r} does not exist")
-        return parse_scenario(_read_toml(_text(path), str(path)), str(path), path.stem)
+        return _plate_beside(parse_scenario(_read_toml(_text(path), str(path)), str(path),
+                                            path.stem), path.parent)
     resource = _scenario_root() / f"{spec}.toml"
     if not resource.is_file():
         raise ScenarioError(
@@ -310,3 +325,10 @@ def load_scenario(spec: str | Path | Scenario) -> Scenario:
         )
     return parse_scenario(_read_toml(resource.read_text(), f"{spec}.toml"), f"{spec}.toml",
                           str(spec))
+
+
+def _plate_beside(s: Scenario, folder: Path) -> Scenario:
+    """``s`` with a relative ``scene.plate`` taken relative to its file's ``folder``."""
+    if s.scene.plate is None or Path(s.scene.plate).is_absolute():
+        return s
+    return replace(s, scene=replace(s.scene, plate=str((folder / s.scene.plate).resolve())))

@@ -17,6 +17,7 @@ from handsim.world.body import RIGHT_ARM_PIVOT_M, RIGHT_SHOULDER_M
 from handsim.world.camera import Camera
 from handsim.world.hand_geometry import FOREARM, UPPER_ARM
 from handsim.world.lighting import LightingTimeline
+from handsim.world.plate import HAND_PER_FACE_BOX, PlateTrack, plate_index, seated_shoulder
 from handsim.world.posture import POSTURES
 from handsim.world.rig import HandPose, Rig
 from handsim.world.scenario import Scenario
@@ -47,14 +48,30 @@ class Layout:
     pivot_hand_m: np.ndarray  # the arm chain's pivot in the hand plane [m]
 
 
-def make_layout(scenario: Scenario, camera: Camera, rng: np.random.Generator) -> Layout:
+def make_layout(scenario: Scenario, camera: Camera, rng: np.random.Generator,
+                plate: PlateTrack | None = None) -> Layout:
+    """Where the face sits and how big things are: drawn at rest with some jitter, or, over a
+    plate, where the plate's face is, with the depths that make the hand as long as the face's
+    box is high (:data:`~handsim.world.plate.HAND_PER_FACE_BOX`)."""
     d_body = scenario.scene.distance_m
     d_hand = d_body - scenario.scene.hand_forward_m
     face = (camera.width * FACE_X_FRACTION + rng.uniform(-1, 1) * FACE_X_JITTER_PX,
             camera.height * FACE_Y_FRACTION + rng.uniform(-1, 1) * FACE_Y_JITTER_PX)
+    if plate is not None:
+        hand_px = HAND_PER_FACE_BOX * plate.face_height_px
+        d_hand = camera.focal_px * scenario.person.hand_length_m / hand_px
+        d_body = d_hand + scenario.scene.hand_forward_m
+        face = tuple(np.median(plate.centres(scenario.frames, scenario.camera.fps), axis=0))
     s_body = camera.scale(d_body)
     shoulder_px = np.array(face) + np.array(RIGHT_SHOULDER_M) * s_body
     pivot_px = np.array(face) + np.array(RIGHT_ARM_PIVOT_M) * s_body
+    if plate is not None:
+        given = scenario.scene.shoulder
+        shoulder_px = (np.array(given, float) if given is not None else
+                       seated_shoulder(face, RIGHT_SHOULDER_M, s_body, camera.height))
+        pivot_px = (shoulder_px + (np.subtract(RIGHT_ARM_PIVOT_M, RIGHT_SHOULDER_M)) * s_body
+                    if given is not None else
+                    seated_shoulder(face, RIGHT_ARM_PIVOT_M, s_body, camera.height))
     return Layout(face, d_body, d_hand, s_body, camera.scale(d_hand),
                   camera.unproject(np.array(face), d_hand),
                   camera.unproject(shoulder_px, d_hand), camera.unproject(pivot_px, d_hand))
@@ -63,15 +80,17 @@ def make_layout(scenario: Scenario, camera: Camera, rng: np.random.Generator) ->
 class Scene:
     """One clip's world: call :meth:`advance` once per frame after the first."""
 
-    def __init__(self, scenario: Scenario, rng: np.random.Generator) -> None:
+    def __init__(self, scenario: Scenario, rng: np.random.Generator,
+                 plate: PlateTrack | None = None) -> None:
         self.scenario = scenario
+        self.plate = plate
         self.camera = Camera(hfov_deg=scenario.camera.hfov_deg)
         self.fps = scenario.camera.fps
-        self.layout = make_layout(scenario, self.camera, rng)
+        self.layout = make_layout(scenario, self.camera, rng, plate)
         n = (scenario.frames + 1) * SUBSTEPS
         dt = 1.0 / (self.fps * SUBSTEPS)
         L = scenario.person.hand_length_m
-        centre = self.layout.face_hand_m + trajectory.hand_path(scenario.motion, n, dt, rng)
+        centre = self._face_path(n) + trajectory.hand_path(scenario.motion, n, dt, rng)
         self.roll = trajectory.hand_roll(n, dt, rng)
         offset = HAND_CENTRE_FROM_WRIST * L * np.stack([np.cos(self.roll), np.sin(self.roll)], 1)
         self.wrist_targets = _within_reach(centre - offset, self.layout.pivot_hand_m,
@@ -105,14 +124,34 @@ class Scene:
         self.rig.step(self.wrist_targets[sl], self.roll[sl])
         self.pose = self.rig.pose()
 
+    def _face_path(self, n: int) -> np.ndarray:
+        """The face centre in the hand plane [m] at each of ``n`` sub-steps: at rest, or where
+        the plate's face is (so the motions follow a real face that moves)."""
+        if self.plate is None:
+            return self.layout.face_hand_m
+        frames = n // SUBSTEPS + 1
+        px = self.plate.centres(frames, self.fps)
+        t = np.arange(n) / SUBSTEPS
+        track = np.stack([np.interp(t, np.arange(frames), px[:, c]) for c in range(2)], 1)
+        return self.camera.unproject(track, self.layout.hand_depth_m)
+
+    def plate_frame(self) -> int:
+        """The plate frame shown now (0 without a plate)."""
+        if self.plate is None:
+            return 0
+        return plate_index(self.frame, self.fps, self.plate.fps, self.plate.count)
+
     def head_offset_px(self) -> tuple[int, int]:
-        """Integer head displacement from rest [px] in this frame."""
+        """Integer head displacement from rest [px] in this frame (0 over a plate: its own)."""
+        if self.plate is not None:
+            return 0, 0
         dx, dy = self.sway[min(self.frame, len(self.sway) - 1)] * self.layout.body_scale
         return int(round(dx)), int(round(-dy))
 
     def light_direction(self) -> np.ndarray:
         """Unit vector in image coordinates (y down) pointing toward the key light."""
-        az = math.radians(self.scenario.lighting.azimuth_deg)
+        az = math.radians(self.scenario.lighting.azimuth_deg if self.plate is None
+                          else self.plate.light_deg)
         return np.array([math.cos(az), -math.sin(az)])
 
 

@@ -1,0 +1,243 @@
+"""Plates: a real clip of a person with no hand in view, as the still part of every frame.
+
+A plate (``[scene] plate``: a video file or a folder of images) replaces the drawn office,
+people, skin object and clutter; the simulated arm and hand are drawn over it with exact truth.
+Each plate frame is fitted to 640x480: scaled to cover it with the aspect kept, then cropped
+about the centre. The face is found by scikit-image's LBP cascade (:mod:`~.faces`) on every
+few frames and smoothed (:func:`handsim.world.plate.smooth_faces`), or given as
+``scene.face_box``. From the plate, measured once, the hand takes what makes it belong there:
+
+- its skin: the face's own skin (pixels on the skin locus in the inner face box), as the face
+  tint of :mod:`~.skin` relates a face to the hand beside it;
+- exposure and white balance per frame: the face's colour in that frame over its median;
+- its sleeves: the shirt's colour below the face;
+- its noise: the plate's temporal noise at mid grey in still, flat blocks (:mod:`~.sensor`);
+- the light's direction: the left-right brightness change across the face's skin.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from handsim.errors import ScenarioError
+from handsim.render.faces import FaceCascade
+from handsim.render.sensor import temporal_noise
+from handsim.render.skin import REGION_TINT
+from handsim.world.camera import FRAME_H, FRAME_W
+from handsim.world.colour import SKIN_LOCUS_G, SKIN_LOCUS_R, chromaticity
+from handsim.world.plate import PlateTrack, smooth_faces
+from handsim.world.scenario import SceneConfig
+
+IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp")
+#: A frame folder plays at this rate [fps] (a webcam's).
+FOLDER_FPS = 30.0
+#: The face is searched every this many seconds of plate (0.04 s a search), smoothed between.
+FACE_EVERY_S = 0.2
+#: The skin sample: the face box's inner part, as fractions of its width and height (cheeks,
+#: nose and mouth; below the eyes and brows, inside the jaw).
+SKIN_BOX = (0.25, 0.75, 0.45, 0.85)
+#: The shirt sample below the face, in face boxes: across, and down from the box's top.
+SHIRT_BOX = (0.1, 0.9, 1.6, 2.2)
+#: The hand follows the plate's exposure within this factor of its median.
+GAIN_LIMITS = (0.5, 2.0)
+#: Light direction from the face: a left-right brightness change of this share of the mean
+#: puts the light this far from overhead; skin darker than DARK_DN is hair or shadow.
+SIDE_LIGHT_CHANGE, SIDE_LIGHT_DEG, DARK_DN = 0.3, 45.0, 40
+#: Fewer skin pixels than this in the face box: no skin measured (the scenario's is kept).
+MIN_SKIN_PIXELS = 50
+
+
+@dataclass(frozen=True)
+class Plate:
+    """A plate fitted to 640x480, its face track and what the hand takes from it."""
+
+    source: str
+    frames: tuple[np.ndarray, ...]  # (480, 640, 3) uint8 RGB each
+    track: PlateTrack
+    skin_rgb: np.ndarray | None  # (3,) the face's skin as this camera shows it; None: not found
+    shirt_rgb: np.ndarray  # (3,) the clothes below the face, for the sleeves
+    gains: np.ndarray  # (N, 3) the face's colour in each frame over its median
+    noise_sigma: float | None  # [DN] at mid grey; None: too few still, flat blocks
+
+
+def fit_frame(rgb: np.ndarray) -> np.ndarray:
+    """``rgb`` scaled to cover 640x480 (aspect kept) and cropped about its centre."""
+    h, w = rgb.shape[:2]
+    s = max(FRAME_W / w, FRAME_H / h)
+    size = (max(FRAME_W, int(round(w * s))), max(FRAME_H, int(round(h * s))))
+    if size != (w, h):
+        rgb = cv2.resize(rgb, size, interpolation=cv2.INTER_AREA if s < 1 else cv2.INTER_LINEAR)
+    x0, y0 = (size[0] - FRAME_W) // 2, (size[1] - FRAME_H) // 2
+    return np.ascontiguousarray(rgb[y0:y0 + FRAME_H, x0:x0 + FRAME_W])
+
+
+def read_plate(path: str, frames: tuple[int, int] | None = None
+               ) -> tuple[list[np.ndarray], float]:
+    """The plate's frames ``frames[0]``..``frames[1]`` (0-based, both included; all if None),
+    fitted to 640x480, and its frame rate."""
+    p = Path(path)
+    first, last = frames if frames is not None else (0, None)
+    if p.is_dir():
+        files = sorted(f for f in p.iterdir() if f.suffix.lower() in IMAGE_SUFFIXES)
+        chosen, fps = files[first:None if last is None else last + 1], FOLDER_FPS
+        out = [fit_frame(_image(f)) for f in chosen]
+        count = len(files)
+    elif p.is_file():
+        out, fps, count = _video(p, first, last)
+    else:
+        raise ScenarioError(f"plate {path!r} does not exist: give a video file or a folder of "
+                            "images (scene.plate, --plate)")
+    if not out:
+        what = f"{count} frames" if count else "no frames"
+        raise ScenarioError(f"plate {path!r} has {what}" + (
+            f", so plate_frames {list(frames)} selects none" if frames and count else
+            ": record one (handtrack record-plate) or give another"))
+    if last is not None and first + len(out) - 1 < last:
+        raise ScenarioError(f"plate {path!r} has {count} frames, so plate_frames "
+                            f"{list(frames)} runs past its end (last index {count - 1})")
+    return out, fps
+
+
+def _image(path: Path) -> np.ndarray:
+    bgr = cv2.imread(str(path), cv2.IMREAD_COLOR)
+    if bgr is None:
+        raise ScenarioError(f"plate image {str(path)!r} cannot be read: not an image, or corrupt")
+    return cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
+
+
+def _video(path: Path, first: int, last: int | None) -> tuple[list[np.ndarray], float, int]:
+    cap = cv2.VideoCapture(str(path))
+    try:
+        if not cap.isOpened():
+            raise ScenarioError(f"plate {str(path)!r} is not a video OpenCV can read, nor a "
+                                "folder of images")
+        fps = cap.get(cv2.CAP_PROP_FPS) or FOLDER_FPS
+        out, k = [], 0
+        while last is None or k <= last:
+            ok, bgr = cap.read()
+            if not ok:
+                break
+            if k >= first:
+                out.append(fit_frame(cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)))
+            k += 1
+        if k == 0:
+            raise ScenarioError(f"plate {str(path)!r} holds no frame OpenCV can decode")
+        return out, float(fps), k
+    finally:
+        cap.release()
+
+
+def load_plate(scene: SceneConfig) -> Plate:
+    """Read and measure the plate a scenario's ``scene`` names."""
+    frames, fps = read_plate(scene.plate, scene.plate_frames)
+    return measure_plate(frames, fps, scene, scene.plate)
+
+
+def measure_plate(frames: list[np.ndarray], fps: float, scene: SceneConfig,
+                  source: str) -> Plate:
+    """A :class:`Plate` of fitted ``frames``: the face found (or ``scene.face_box``) and the
+    hand's skin, exposure, noise and light measured from them."""
+    faces = _faces(frames, fps, scene.face_box, source)
+    colours = np.array([_skin_mean(f, box) for f, box in zip(frames, faces, strict=True)])
+    seen = np.isfinite(colours).all(1)
+    skin = np.median(colours[seen], axis=0) if seen.any() else None
+    gains = np.ones((len(frames), 3))
+    if skin is not None:
+        filled = np.where(seen[:, None], colours, skin)
+        gains = np.clip(filled / np.maximum(skin, 1e-6), *GAIN_LIMITS)
+    light = scene.plate_light_deg
+    if light is None:
+        light = light_azimuth(frames[len(frames) // 2], faces[len(frames) // 2])
+    mid = len(frames) // 2
+    return Plate(source, tuple(frames), PlateTrack(faces, fps, float(light)),
+                 None if skin is None else skin / np.asarray(REGION_TINT["face"]),
+                 shirt_colour(frames[mid], faces[mid]), gains, plate_noise(frames))
+
+
+def _faces(frames, fps, given, source) -> np.ndarray:
+    if given is not None:
+        return np.tile(np.asarray(given, float), (len(frames), 1))
+    cascade = FaceCascade()
+    every = max(int(round(FACE_EVERY_S * fps)), 1)
+    boxes = np.full((len(frames), 4), np.nan)
+    last = None
+    for k in range(0, len(frames), every):
+        found = cascade.find(frames[k], near=last)
+        if found is not None:
+            boxes[k] = last = found
+    if not np.isfinite(boxes).any():
+        raise ScenarioError(f"plate {source!r}: no face found in its {len(frames)} frames; give "
+                            "scene.face_box = [x, y, w, h] (px in the plate fitted to 640x480)")
+    return smooth_faces(boxes, fps / every)
+
+
+def _skin_box(frame: np.ndarray, box: np.ndarray) -> np.ndarray:
+    x, y, w, h = box
+    fx0, fx1, fy0, fy1 = SKIN_BOX
+    x0, x1 = int(max(x + fx0 * w, 0)), int(min(x + fx1 * w, frame.shape[1]))
+    y0, y1 = int(max(y + fy0 * h, 0)), int(min(y + fy1 * h, frame.shape[0]))
+    return frame[y0:max(y1, y0), x0:max(x1, x0)]
+
+
+def _skin_pixels(frame: np.ndarray, box: np.ndarray) -> np.ndarray:
+    """(K, 3) float pixels of the inner face box whose chromaticity is on the skin locus."""
+    px = _skin_box(frame, box).reshape(-1, 3).astype(np.float64)
+    r, g = chromaticity(px).T
+    ok = ((r >= SKIN_LOCUS_R[0]) & (r <= SKIN_LOCUS_R[1]) & (g >= SKIN_LOCUS_G[0])
+          & (g <= SKIN_LOCUS_G[1]) & (px.max(1) < 250) & (px.min(1) > 5))
+    return px[ok]
+
+
+def _skin_mean(frame: np.ndarray, box: np.ndarray) -> np.ndarray:
+    px = _skin_pixels(frame, box)
+    return px.mean(0) if len(px) >= MIN_SKIN_PIXELS else np.full(3, np.nan)
+
+
+def shirt_colour(frame: np.ndarray, box: np.ndarray) -> np.ndarray:
+    """The median colour of the chest below the face (SHIRT_BOX), or of the frame's bottom
+    strip if the chest is out of view."""
+    x, y, w, h = box
+    fx0, fx1, fy0, fy1 = SHIRT_BOX
+    x0, x1 = int(max(x + fx0 * w, 0)), int(min(x + fx1 * w, frame.shape[1]))
+    y0, y1 = int(max(y + fy0 * h, 0)), int(min(y + fy1 * h, frame.shape[0]))
+    if x1 - x0 < 4 or y1 - y0 < 4:
+        x0, x1, y0, y1 = int(max(x, 0)), int(min(x + w, frame.shape[1])), frame.shape[0] - 8, \
+            frame.shape[0]
+    return np.median(frame[y0:y1, x0:x1].reshape(-1, 3), axis=0)
+
+
+def light_azimuth(frame: np.ndarray, box: np.ndarray) -> float:
+    """Where the key light comes from [deg, counter-clockwise from +x, 90 above].
+
+    A face is left-right symmetric but not top-bottom (brows, eyes, beard), so only its
+    left-right brightening is read: a plane fitted to its skin's luminance. A change of
+    SIDE_LIGHT_CHANGE of the mean across the face puts the light SIDE_LIGHT_DEG from
+    overhead, toward the brighter side; rooms are lit from above.
+    """
+    x, y, w, h = box
+    x0, y0 = int(max(x, 0)), int(max(y, 0))
+    patch = frame[y0:int(min(y + h, frame.shape[0])), x0:int(min(x + w, frame.shape[1]))]
+    grey = cv2.cvtColor(np.ascontiguousarray(patch), cv2.COLOR_RGB2GRAY).astype(np.float64)
+    r, g = chromaticity(patch.astype(np.float64)).transpose(2, 0, 1)
+    skin = ((r >= SKIN_LOCUS_R[0]) & (r <= SKIN_LOCUS_R[1]) & (g >= SKIN_LOCUS_G[0])
+            & (g <= SKIN_LOCUS_G[1]) & (grey > DARK_DN))
+    yy, xx = np.nonzero(skin)
+    if len(xx) < MIN_SKIN_PIXELS:
+        return 90.0
+    a = np.stack([np.ones(len(xx)), xx / max(w, 1), yy / max(h, 1)], 1)
+    _, gx, _ = np.linalg.lstsq(a, grey[yy, xx], rcond=None)[0]
+    side = np.clip(gx / max(grey[yy, xx].mean(), 1.0) / SIDE_LIGHT_CHANGE, -1.0, 1.0)
+    return float(90.0 - SIDE_LIGHT_DEG * side)
+
+
+def plate_noise(frames: list[np.ndarray]) -> float | None:
+    """The plate's temporal noise at mid grey [DN]: the median over consecutive frame pairs
+    (:func:`~handsim.render.sensor.temporal_noise`); None with too few frames or still blocks."""
+    grey = [cv2.cvtColor(f, cv2.COLOR_RGB2GRAY) for f in frames]
+    pairs = (temporal_noise(a, b).get("mid") for a, b in zip(grey, grey[1:], strict=False))
+    mids = [m for m in pairs if m is not None]
+    return float(np.median(mids)) if mids else None
