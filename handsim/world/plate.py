@@ -53,7 +53,7 @@ def plate_index(frame: int, fps: float, plate_fps: float, count: int) -> int:
     rate (nearest frame), then played forward and back over the ``count`` frames."""
     if count <= 1:
         return 0
-    j = int(round(frame * plate_fps / fps))
+    j = int(np.floor(frame * plate_fps / fps + 0.5))  # nearest, halves up (not to even)
     period = 2 * (count - 1)
     j %= period
     return j if j < count else period - j
