@@ -1,29 +1,34 @@
 """Simulator speed: env steps per second at 640x480 with ground truth, in one and two processes.
 
     python benchmarks/sim_speed.py [--json] [--scenario quick/001] [--steps 300] [--repeats 5]
+                                   [--plate VIDEO_OR_FOLDER [--plate-frames A:B]]
 
 Each figure is the median of ``--repeats`` runs of ``--steps`` steps (the machine is shared and
 noisy). Two processes use Gymnasium's async vector env (shared memory, no copy of the batch,
 one OpenCV thread per worker); a vector step counts as two env steps.
-With ``--json`` the last line is ``{"steps_per_s": ..., "steps_per_s_2proc": ...}``.
+With ``--plate`` the scenario runs over that plate (read and measured once per env, before the
+clock starts). With ``--json`` the last line is ``{"steps_per_s": ..., "steps_per_s_2proc": ...}``.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import functools
 import json
 import statistics
 import time
+from pathlib import Path
 
 import cv2
 import gymnasium as gym
 import numpy as np
 
 import handsim  # noqa: F401  (registers the env)
+from handsim.world.scenario import load_scenario
 
 
-def one_process(scenario: str, steps: int) -> float:
+def one_process(scenario, steps: int) -> float:
     env = gym.make("handsim/HandTracking-v0", scenario=scenario)
     obs, info = env.reset(seed=0)
     action = np.array([320, 240], np.float32)
@@ -37,12 +42,12 @@ def one_process(scenario: str, steps: int) -> float:
     return rate
 
 
-def _worker_env(scenario: str) -> gym.Env:
+def _worker_env(scenario) -> gym.Env:
     cv2.setNumThreads(1)  # one process per core: OpenCV's own threads would only contend
     return gym.make("handsim/HandTracking-v0", scenario=scenario)
 
 
-def two_processes(scenario: str, steps: int) -> float:
+def two_processes(scenario, steps: int) -> float:
     # copy=False: the batch is read from shared memory in place, not copied each step.
     envs = gym.vector.AsyncVectorEnv([functools.partial(_worker_env, scenario)] * 2, copy=False)
     envs.reset(seed=0)
@@ -61,11 +66,19 @@ def main() -> None:
     p.add_argument("--scenario", default="quick/001")
     p.add_argument("--steps", type=int, default=300)
     p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--plate", default=None)
+    p.add_argument("--plate-frames", default=None, help="A:B, 0-based, both included")
     a = p.parse_args()
-    one = [one_process(a.scenario, a.steps) for _ in range(a.repeats)]
-    two = [two_processes(a.scenario, a.steps) for _ in range(a.repeats)]
+    scenario = load_scenario(a.scenario)
+    if a.plate:
+        frames = tuple(int(v) for v in a.plate_frames.split(":")) if a.plate_frames else None
+        scenario = dataclasses.replace(scenario, scene=dataclasses.replace(
+            scenario.scene, plate=str(Path(a.plate).resolve()), plate_frames=frames))
+    one = [one_process(scenario, a.steps) for _ in range(a.repeats)]
+    two = [two_processes(scenario, a.steps) for _ in range(a.repeats)]
     r1, r2 = statistics.median(one), statistics.median(two)
-    print(f"scenario {a.scenario}, {a.steps} steps x {a.repeats} runs, median")
+    over = f" over {a.plate}" if a.plate else ""
+    print(f"scenario {a.scenario}{over}, {a.steps} steps x {a.repeats} runs, median")
     print(f"1 process : {r1:7.1f} steps/s  ({1000 / r1:.2f} ms/step)  runs: "
           + ", ".join(f"{v:.0f}" for v in one))
     print(f"2 process : {r2:7.1f} steps/s  ({r2 / r1:.2f}x)  runs: "

@@ -76,23 +76,32 @@ class Canvases:
     origin: np.ndarray
     dorigin: np.ndarray  # where the detail and raised canvases (the hand's box) start
 
-    def fill(self, poly: np.ndarray, colour, value: int, part: int, convex: bool = True) -> None:
-        """One polygon [px, frame] on every canvas, clearing the detail beneath it."""
-        c, o, d = (fix(poly - at) for at in (self.corigin, self.origin, self.dorigin))
+    def __post_init__(self) -> None:
+        # The canvases' origins are whole pixels: fix(p - o) == fix(p) - fix(o), exactly.
+        self._at = [fix(o) for o in (self.corigin, self.origin, self.dorigin)]
+
+    def fill(self, poly: np.ndarray, colour, part: int, convex: bool = True) -> None:
+        """One polygon [px, frame] of hand part ``part`` on every canvas, clearing the detail
+        beneath it (the label canvas takes the hand from the parts: :meth:`finish`)."""
+        f = fix(poly)
+        c, o, d = (f - at for at in self._at)
         fill = cv2.fillConvexPoly if convex else _fill
         fill(self.rgb, c, colour, cv2.LINE_AA, SHIFT)
         fill(self.alpha, c, 255, cv2.LINE_AA, SHIFT)
         fill(self.detail, d, 128, cv2.LINE_AA, SHIFT)
         fill(self.raised, d, 0, cv2.LINE_AA, SHIFT)
-        fill(self.label, o, value, cv2.LINE_8, SHIFT)
         fill(self.parts, o, part, cv2.LINE_8, SHIFT)
+
+    def finish(self) -> None:
+        """Label the hand where a hand part was drawn (over the arm drawn before it)."""
+        np.putmask(self.label, self.parts > 0, HAND)
 
     def rim(self, polys: list[np.ndarray], width: int) -> None:
         """The edge the union of ``polys`` makes over what it covers: their outlines darken
         the detail just outside them (inside, the detail is cleared again); they are raised."""
         if not polys:
             return
-        c = [fix(p - self.dorigin) for p in polys]
+        c = [fix(p) - self._at[2] for p in polys]
         cv2.polylines(self.detail, c, True, RIM_SHADE, 2 * width, cv2.LINE_AA, SHIFT)
         for poly in c:  # one at a time: fillPoly leaves where contours overlap unfilled
             cv2.fillConvexPoly(self.detail, poly, 128, cv2.LINE_AA, SHIFT)
@@ -100,7 +109,7 @@ class Canvases:
 
     def crease(self, lines: list[np.ndarray], width: int) -> None:
         """Polylines [px, frame] that darken the detail canvas."""
-        cv2.polylines(self.detail, [fix(line - self.dorigin) for line in lines], False,
+        cv2.polylines(self.detail, [fix(line) - self._at[2] for line in lines], False,
                       CREASE_SHADE, width, cv2.LINE_AA, SHIFT)
 
 
@@ -114,7 +123,7 @@ def draw_hand(cv: Canvases, pose: HandPose, px: dict, colours: dict, hand_px: fl
     c = colours
     rim = max(1, int(round(RIM_WIDTH * hand_px)))
     thin = max(1, int(round(CREASE_WIDTH * hand_px)))
-    cv.fill(px["palm"], c["palm"], HAND, PALM_PART, convex=False)
+    cv.fill(px["palm"], c["palm"], PALM_PART, convex=False)
     cv.crease(palm_lines, thin)
     back = pose.finger_flexion > math.pi / 2
     for f in range(4):
@@ -124,7 +133,7 @@ def draw_hand(cv: Canvases, pose: HandPose, px: dict, colours: dict, hand_px: fl
         order = (2, 1, 0) if pose.finger_flexion[f, 1] > CURLED else (0, 1, 2)
         for p in order:
             colour = c["back"] if back[f, p] else c["tip"] if p == 2 else c["palm"]
-            cv.fill(polys[p], colour, HAND, finger_part(f, p))
+            cv.fill(polys[p], colour, finger_part(f, p))
             if p == 2 and pose.finger_flexion[f, 2] > NAIL_FLEXION:
                 _nail(cv.rgb, joints[2] + 0.6 * (joints[3] - joints[2]) - cv.corigin,
                       0.3 * width, c["nail"])
@@ -132,15 +141,16 @@ def draw_hand(cv: Canvases, pose: HandPose, px: dict, colours: dict, hand_px: fl
         cv.rim(over, rim)
         cv.crease(list(_joint_creases(joints, width)), thin)
     for web in shape.finger_webs(px["fingers"]):
-        cv.fill(web, c["palm"], HAND, PALM_PART, convex=False)
-    cv.fill(shape.thumb_web(px["thumb"], px["palm"][INDEX_CORNER]), c["palm"], HAND,
-            PALM_PART, convex=False)
+        cv.fill(web, c["palm"], PALM_PART, convex=False)
+    cv.fill(shape.thumb_web(px["thumb"], px["palm"][INDEX_CORNER]), c["palm"], PALM_PART,
+            convex=False)
     thumb = shape.thumb_polygons(px["thumb"], THUMB_WIDTH * hand_px)
     for p, poly in enumerate(thumb):
-        cv.fill(poly, c["tip"] if p == 2 else c["palm"], HAND, thumb_part(p))
+        cv.fill(poly, c["tip"] if p == 2 else c["palm"], thumb_part(p))
     cv.rim(thumb[1:], rim)
     cv.crease(list(_joint_creases(px["thumb"], THUMB_WIDTH * hand_px)), thin)
     _thumb_nail(cv.rgb, px["thumb"] - cv.corigin, THUMB_WIDTH * hand_px, c["nail"])
+    cv.finish()
 
 
 def _fill(canvas: np.ndarray, poly: np.ndarray, colour, line_type: int, shift: int) -> None:

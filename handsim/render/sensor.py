@@ -58,7 +58,8 @@ class NoiseTile:
 
     def apply(self, frame: np.ndarray, rng: np.random.Generator, cover=None) -> None:
         """Add the noise to ``frame`` in place, at a random offset; with ``cover`` ((x, y),
-        alpha), only where that layer covers the frame (a plate keeps its own camera's)."""
+        alpha), only where that layer covers the frame, in proportion to its coverage (a plate
+        keeps its own camera's noise)."""
         if self.sigma <= 0:
             return
         oy, ox = rng.integers(0, TILE_MARGIN, 2)
@@ -68,15 +69,15 @@ class NoiseTile:
             return
         x0, y0, x1, y1 = box
         target = frame[y0:y1, x0:x1]
-        out = target if cover is None else target.copy()
         sl = np.s_[oy + y0:oy + y1, ox + x0:ox + x1]
-        level = cv2.cvtColor(cv2.LUT(cv2.cvtColor(out, cv2.COLOR_RGB2GRAY), self.lut),
-                             cv2.COLOR_GRAY2RGB)
-        scale = 1.0 / (TILE_ONE * SIGMA_ONE)
-        cv2.add(out, cv2.multiply(self.pos[sl], level, scale=scale), dst=out)
-        cv2.subtract(out, cv2.multiply(self.neg[sl], level, scale=scale), dst=out)
+        level = cv2.LUT(cv2.cvtColor(target, cv2.COLOR_RGB2GRAY), self.lut)
         if cover is not None:
-            np.copyto(target, out, where=_cover_mask(cover, box)[..., None])
+            (x, y), alpha = cover
+            cv2.multiply(level, alpha[y0 - y:y1 - y, x0 - x:x1 - x], dst=level, scale=1 / 255)
+        level = cv2.cvtColor(level, cv2.COLOR_GRAY2RGB)
+        scale = 1.0 / (TILE_ONE * SIGMA_ONE)
+        cv2.add(target, cv2.multiply(self.pos[sl], level, scale=scale), dst=target)
+        cv2.subtract(target, cv2.multiply(self.neg[sl], level, scale=scale), dst=target)
 
 
 def _cover_box(cover, shape) -> tuple[int, int, int, int] | None:

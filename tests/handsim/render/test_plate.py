@@ -79,7 +79,7 @@ def _plate_labels(plate_video):
 def test_over_face_is_exact_against_the_face_box(plate_video):
     env = HandTrackingEnv(over(plate_video[0], frames=90))
     both = 0
-    for k, (obs, info, layer) in enumerate(run(env, 89)):
+    for k, (_, info, _) in enumerate(run(env, 89)):
         x, y, w, h = np.round(env.plate.track.face_at(k, 30)).astype(int)
         mask = env.hand_mask()
         if k % 10 == 0:  # the labels: face in the face box, background elsewhere, under the arm
