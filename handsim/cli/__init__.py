@@ -1,15 +1,17 @@
 """``handtrack``: the project's one command.
 
 Subcommands: ``bench`` (every tracker on a suite, scored as the paper's Table 2, optionally gated
-against a baseline), ``sweep`` (one parameter over values, the paper's Figure 3), ``track`` (a
-camera, video or folder, live), ``score`` (a tracker on an annotated clip), ``render`` (a
-scenario to video, truth CSV and contact sheet), ``fidelity`` (the sim-to-real gap),
-``anatomy`` (hand proportions from landmark files, beside the rig's) and ``list`` (the shipped
-scenarios). User
-mistakes print one line and exit with status 2, without a traceback.
+against a baseline, optionally over a plate), ``sweep`` (one parameter over values, the paper's
+Figure 3), ``track`` (a camera, video or folder, live; ``--augment``: a simulated hand over it,
+judged exactly), ``score`` (a tracker on an annotated clip), ``record-plate`` (a plate from a
+camera, checked), ``render`` (a scenario to video, truth CSV and contact sheet), ``fidelity``
+(the sim-to-real gap), ``anatomy`` (hand proportions from landmark files, beside the rig's),
+``postures`` and ``list`` (the shipped scenarios). User mistakes print one line and exit with
+status 2, without a traceback.
 
-One module per family: :mod:`~.runs` (bench, sweep), :mod:`~.clips` (render, fidelity,
-anatomy, list), :mod:`~.live` (track, score); :mod:`~.args` holds the shared argument types.
+One module per family: :mod:`~.runs` (bench, sweep, stress), :mod:`~.clips` (render,
+fidelity, anatomy, postures, list), :mod:`~.live` (track, score, record-plate); :mod:`~.args`
+holds the shared argument types.
 """
 
 from __future__ import annotations

@@ -66,7 +66,8 @@ def fidelity(ns: argparse.Namespace) -> int:
                            "beside a video, or truth.csv / groundtruth_rect.txt in a frame folder)")
     out = ns.out and outputs.output_folder("--out", ns.out)
     if out:
-        outputs.check_distinct({"--real": real_dir}, {"--out": out})
+        outputs.check_distinct({"--real": real_dir, "--plate": ns.plate and Path(ns.plate)},
+                               {"--out": out})
     scenarios = [a.over_plate(s, ns) for s in load_suite(ns.suite)[1]]
     sim: dict[str, list[float]] = {}
     with a.progress(sum(s.frames for s in scenarios), f"fidelity {ns.suite}") as bar:

@@ -1,4 +1,4 @@
-"""``handtrack track`` and ``handtrack score``: a tracker on a camera, a video or a folder."""
+"""``handtrack track``, ``score`` and ``record-plate``: a camera, a video or a folder, live."""
 
 from __future__ import annotations
 
