@@ -65,7 +65,10 @@ class HandTrackingEnv(gym.Env):
       point, pinch, thumb_up).
     - `hand_velocity` (float64 (2,), px/frame): change of `hand_centroid` since the last frame.
     - `on_hand` (bool): whether the action just scored was on the hand (False at reset).
-    - `light_gain` (float): the exposure gain of the light in this frame (1 = nominal).
+    - `light_gain` (float): the room's light level in this frame (1 = nominal).
+    - `camera_exposure` (float) and `camera_gain` (float): the camera's exposure (share of the
+      frame time; the motion blur's length) and analogue gain in this frame, as its automatic
+      exposure set them for the light (`handsim.world.exposure`).
     - `hand_keypoints` (float64 (21, 2), px): the hand's 21 keypoints in MediaPipe's order (0
       wrist; 1-4 thumb CMC, MCP, IP, tip; 5-8 index MCP, PIP, DIP, tip; 9-12 middle; 13-16
       ring; 17-20 little), where the hand was drawn (also outside the frame).
@@ -229,7 +232,7 @@ class HandTrackingEnv(gym.Env):
     # -- internals ------------------------------------------------------------------------------
     def _observe(self) -> np.ndarray:
         velocity = self._wrist_velocity_px()
-        exposure = self.scenario.camera.exposure
+        exposure = self._scene.camera_state()[0]  # the auto-exposure lengthens it in dim light
         frame, layer = self._renderer.render(self.np_random, tuple(velocity * exposure),
                                              self._live)
         self._live = None
@@ -271,6 +274,8 @@ class HandTrackingEnv(gym.Env):
             "hand_velocity": np.asarray(velocity, dtype=np.float64).copy(),
             "on_hand": bool(on_hand),
             "light_gain": float(self._scene.lighting.gain[self._scene.frame]),
+            "camera_exposure": self._scene.camera_state()[0],
+            "camera_gain": self._scene.camera_state()[1],
             "hand_keypoints": np.array(self._layer.keypoints, dtype=np.float64),
             "hand_keypoints_visible": gt.keypoint_visibility(self._layer, self._frame.shape[:2]),
             "scenario": self.scenario.name,

@@ -30,7 +30,7 @@ from handsim.render.skin import REGION_TINT
 from handsim.world.camera import FRAME_H, FRAME_W
 from handsim.world.colour import SKIN_LOCUS_G, SKIN_LOCUS_R, chromaticity
 from handsim.world.plate import PlateTrack, smooth_faces
-from handsim.world.scenario import SceneConfig
+from handsim.world.settings import SceneConfig
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp")
 #: A frame folder plays at this rate [fps] (a webcam's).

@@ -2,7 +2,9 @@
 
 Per frame the still layers with the head at its offset are copied (:mod:`~handsim.render.static`),
 the arm and hand are drawn over them (:mod:`~handsim.render.arm`), then the frame is mapped
-through the light's colour and gain and gets sensor noise (:mod:`~handsim.render.sensor`).
+by the picture's gains (the room's light as the camera's exposure, gain and white balance make it:
+:mod:`handsim.world.exposure`) and gets sensor noise, more of it the higher the camera's gain
+(:mod:`~handsim.render.sensor`).
 
 Over a plate (:mod:`~handsim.render.plate`) the still layers are the plate's frame, which keeps
 its own camera's exposure, noise and compression: the arm and hand take the plate's exposure
@@ -65,7 +67,7 @@ class Renderer:
             tone = plate.skin_rgb
         self.static = StaticLayers(scene, tone, rng) if plate is None else None
         self.arm = ArmLayer(scene, tone, rng, plate.shirt_rgb if own else None)
-        sigma = sc.camera.noise_sigma / math.sqrt(max(sc.lighting.gain, 0.1))
+        sigma = sc.camera.noise_sigma
         if plate is not None:
             sigma = plate.noise_sigma if plate.noise_sigma is not None else sc.camera.noise_sigma
         self.noise = sensor.NoiseTile(sigma, self.height, self.width, rng)
@@ -86,9 +88,9 @@ class Renderer:
         frame = self.static.base.copy()
         frame[sl] = head_rgb
         truth = self._arm(frame, blur_px, offset)
-        m = np.diag(sc.lighting.gains(min(sc.frame, sc.last_frame))).astype(np.float32)
-        cv2.transform(frame, m, dst=frame)
-        self.noise.apply(frame, rng)
+        cv2.transform(frame, np.diag(sc.picture_gains()).astype(np.float32), dst=frame)
+        # Shot noise at a given output level grows as the square root of the gain behind it.
+        self.noise.apply(frame, rng, scale=math.sqrt(sc.camera_state()[1]))
         q = sc.scenario.camera.jpeg_quality
         return (sensor.jpeg(frame, q) if q else frame), truth
 

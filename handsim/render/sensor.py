@@ -52,16 +52,18 @@ class NoiseTile:
         noise *= TILE_ONE / max(float(noise.std()), 1e-9)
         self.pos = np.clip(np.round(noise), 0, 255).astype(np.uint8)
         self.neg = np.clip(np.round(-noise), 0, 255).astype(np.uint8)
-        self.sigma = sigma
-        lut = np.round(sigma_curve(np.arange(256), sigma) * SIGMA_ONE)
-        self.lut = np.clip(lut, 0, 255).astype(np.uint8)
+        self.sigma, self.scale = sigma, 1.0
+        self.lut = _sigma_lut(sigma)
 
-    def apply(self, frame: np.ndarray, rng: np.random.Generator, cover=None) -> None:
-        """Add the noise to ``frame`` in place, at a random offset; with ``cover`` ((x, y),
-        alpha), only where that layer covers the frame, in proportion to its coverage (a plate
-        keeps its own camera's noise)."""
+    def apply(self, frame: np.ndarray, rng: np.random.Generator, cover=None,
+              scale: float = 1.0) -> None:
+        """Add the noise to ``frame`` in place, at a random offset, ``scale`` times ``sigma``;
+        with ``cover`` ((x, y), alpha), only where that layer covers the frame, in proportion
+        to its coverage (a plate keeps its own camera's noise)."""
         if self.sigma <= 0:
             return
+        if scale != self.scale:  # the camera's gain changed: a new table, 256 entries
+            self.scale, self.lut = scale, _sigma_lut(self.sigma * scale)
         oy, ox = rng.integers(0, TILE_MARGIN, 2)
         box = _cover_box(cover, frame.shape) if cover is not None else (0, 0, self.width,
                                                                           self.height)
@@ -78,6 +80,12 @@ class NoiseTile:
         scale = 1.0 / (TILE_ONE * SIGMA_ONE)
         cv2.add(target, cv2.multiply(self.pos[sl], level, scale=scale), dst=target)
         cv2.subtract(target, cv2.multiply(self.neg[sl], level, scale=scale), dst=target)
+
+
+def _sigma_lut(sigma: float) -> np.ndarray:
+    """(256,) uint8: the noise std at each level, in SIGMA_ONE fixed point."""
+    return np.clip(np.round(sigma_curve(np.arange(256), sigma) * SIGMA_ONE), 0, 255).astype(
+        np.uint8)
 
 
 def _cover_box(cover, shape) -> tuple[int, int, int, int] | None:

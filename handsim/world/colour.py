@@ -42,10 +42,3 @@ def blackbody_rgb(kelvin: float) -> np.ndarray:
         b = 255.0
     rgb = np.clip(np.array([r, g, b], dtype=np.float64), 1, 255)
     return rgb / rgb.max()
-
-
-def white_balance_gains(kelvin: float) -> np.ndarray:
-    """(3,) RGB gains of light at ``kelvin`` as a webcam with partial auto white balance sees it."""
-    ratio = blackbody_rgb(kelvin) / blackbody_rgb(WHITE_POINT_K)
-    gains = ratio ** (1 - AWB_STRENGTH)
-    return gains / gains.mean()

@@ -1,8 +1,7 @@
-"""Illumination over a clip: exposure gain, colour temperature and flicker, frame by frame.
-
-The frame is composed under neutral light and then mapped through one per-channel lookup table
-per frame (``cv2.LUT``, ~0.1 ms), which applies the gain, the light's colour as the camera's white
-balance leaves it, and the camera's tone curve with a soft shoulder instead of hard clipping.
+"""The room's light over a clip: its level (relative to nominal), colour temperature and flicker,
+frame by frame. What the camera makes of it (exposure, gain, white balance) is
+:mod:`handsim.world.exposure`; the frame, composed under neutral light, is multiplied by the
+result per channel.
 """
 
 from __future__ import annotations
@@ -11,15 +10,13 @@ import math
 
 import numpy as np
 
-from handsim.world.colour import white_balance_gains
-from handsim.world.scenario import Lighting
+from handsim.world.settings import Lighting
 
 #: Mains lighting at 50 Hz flickers at 100 Hz; sampled at 30 fps it beats at |100 - 3*30| = 10 Hz.
 FLICKER_BEAT_HZ = 10.0
-#: Auto-exposure drift: a random walk smoothed over this many seconds.
+#: The room's light wanders (daylight, other lamps): a random walk smoothed over this many
+#: seconds.
 DRIFT_TIME_S = 2.0
-#: Tone curve: values above the knee compress smoothly toward white (a camera's shoulder).
-TONE_KNEE = 0.8
 
 
 def smoothstep(x: np.ndarray) -> np.ndarray:
@@ -28,7 +25,7 @@ def smoothstep(x: np.ndarray) -> np.ndarray:
 
 
 class LightingTimeline:
-    """Per-frame gain and colour temperature; :meth:`lut` gives the frame's lookup table."""
+    """Per-frame light level ``gain`` (1 = nominal) and colour ``temperature_k``."""
 
     def __init__(self, lighting: Lighting, frames: int, fps: float,
                  rng: np.random.Generator) -> None:
@@ -43,23 +40,6 @@ class LightingTimeline:
         self.gain = ((lighting.gain + (g1 - lighting.gain) * ramp)
                      * (1 + lighting.drift * drift) * (1 + lighting.flicker * flicker))
         self.temperature_k = lighting.temperature_k + (k1 - lighting.temperature_k) * ramp
-        self._levels = np.arange(256, dtype=np.float64) / 255.0
-        self._white: dict[float, np.ndarray] = {}
-
-    def gains(self, frame: int) -> np.ndarray:
-        """(3,) RGB multipliers of frame ``frame``."""
-        k = float(self.temperature_k[frame])
-        if k not in self._white:  # one value for most clips: the light's colour is constant
-            self._white[k] = white_balance_gains(k)
-        return self.gain[frame] * self._white[k]
-
-    def lut(self, frame: int) -> np.ndarray:
-        """(1, 256, 3) uint8 table for ``cv2.LUT`` on an RGB frame."""
-        v = self._levels[:, None] * self.gains(frame)[None, :]
-        over = v > TONE_KNEE
-        span = 1 - TONE_KNEE
-        v[over] = TONE_KNEE + span * (1 - np.exp(-(v[over] - TONE_KNEE) / span))
-        return np.round(v * 255).astype(np.uint8)[None]
 
 
 def _smooth_walk(n: int, width: int, rng: np.random.Generator) -> np.ndarray:

@@ -22,6 +22,7 @@ from handsim.errors import ScenarioError
 from handsim.world.colour import SKIN_LOCUS_G, SKIN_LOCUS_R, chromaticity, in_skin_locus
 from handsim.world.config import bounded, build, check_fields, one_of
 from handsim.world.factors import apply_factors
+from handsim.world.settings import CameraConfig, Lighting, SceneConfig
 
 #: Peak hand speed of each movement [m/s]. Slow: a hand drifting past the face in 1-3 s, the
 #: paper's slow videos; quick: a sweeping wave or a fast point, measured on real webcam clips
@@ -104,70 +105,6 @@ class Motion:
         if self.speed_mps is None:
             return SPEED_BANDS_MPS[self.speed]
         return self.speed_mps * (1 - SPEED_SPREAD), self.speed_mps * (1 + SPEED_SPREAD)
-
-
-@dataclass(frozen=True)
-class Lighting:
-    """Illumination over the clip. Gains are relative exposure; temperatures in kelvin."""
-
-    gain: float = field(default=1.0, metadata=bounded(0.1, 2.0))
-    gain_end: float | None = field(default=None, metadata=bounded(0.1, 2.0))
-    change_span: tuple[float, float] = field(default=(0.3, 0.7),
-                                            metadata=bounded(0.0, 1.0, ordered=True))
-    drift: float = field(default=0.03, metadata=bounded(0.0, 0.3))  # slow auto-exposure wander
-    flicker: float = field(default=0.01, metadata=bounded(0.0, 0.2))  # mains beat, relative
-    temperature_k: float = field(default=4800.0, metadata=bounded(2000, 10000))
-    temperature_end_k: float | None = field(default=None, metadata=bounded(2000, 10000))
-    azimuth_deg: float = field(default=120.0, metadata=bounded(-360, 360))  # 90: from above
-    shading: float = field(default=0.35, metadata=bounded(0.0, 1.0))  # key-light contrast
-
-    def __post_init__(self) -> None:
-        check_fields(self)
-
-
-@dataclass(frozen=True)
-class CameraConfig:
-    """The webcam: field of view, sensor noise, shutter and compression."""
-
-    hfov_deg: float = field(default=60.0, metadata=bounded(40, 100))
-    # Noise std at mid grey [DN] at gain 1 (darker and clipping pixels get less, as measured on
-    # real webcam clips; see handsim.render.sensor).
-    noise_sigma: float = field(default=0.65, metadata=bounded(0.0, 20.0))
-    exposure: float = field(default=0.5, metadata=bounded(0.0, 1.0))  # shutter / frame time
-    jpeg_quality: int = field(default=0, metadata=bounded(0, 100))  # 0: no compression
-    fps: float = field(default=30.0, metadata=bounded(5, 120))
-
-    def __post_init__(self) -> None:
-        check_fields(self)
-
-
-@dataclass(frozen=True)
-class SceneConfig:
-    """What surrounds the user, and where the user sits [m]."""
-
-    background: str = "office"  # "office" or "photo:<scikit-image data name>"
-    second_person: bool = False
-    skin_object: str = field(default="none", metadata=one_of("none", "wood", "cardboard"))
-    clutter: int = field(default=6, metadata=bounded(0, 20))
-    distance_m: float = field(default=0.75, metadata=bounded(0.5, 1.2))  # camera to face
-    hand_forward_m: float = field(default=0.10, metadata=bounded(0.0, 0.35))  # hand before face
-    hand: bool = True  # false: the scene without the arm and hand (a synthetic plate)
-    #: A real clip (video or frame folder) in place of everything drawn but the arm and hand;
-    #: see :mod:`handsim.render.plate`. Coordinates below are in the plate fitted to 640x480.
-    plate: str | None = None
-    plate_frames: tuple[int, int] | None = field(default=None,
-                                                 metadata=bounded(0, 10**7, ordered=True))
-    face_box: tuple[float, float, float, float] | None = field(default=None,
-                                                               metadata=bounded(0, 10**4))
-    shoulder: tuple[float, float] | None = field(default=None, metadata=bounded(-10**4, 10**4))
-    plate_skin: bool = True  # the arm is the plate's person's: their skin and shirt
-    plate_light_deg: float | None = field(default=None, metadata=bounded(-360, 360))
-
-    def __post_init__(self) -> None:
-        check_fields(self)
-        if self.face_box is not None and min(self.face_box[2:]) < 8:
-            raise ScenarioError(f"'scene.face_box' is [x, y, w, h] with w and h of at least 8 "
-                                f"px, got {list(self.face_box)}")
 
 
 @dataclass(frozen=True)

@@ -15,6 +15,7 @@ import numpy as np
 from handsim.world import trajectory
 from handsim.world.body import RIGHT_ARM_PIVOT_M, RIGHT_SHOULDER_M
 from handsim.world.camera import Camera
+from handsim.world.exposure import auto_exposure, white_balance
 from handsim.world.hand_geometry import FOREARM, UPPER_ARM
 from handsim.world.lighting import LightingTimeline
 from handsim.world.plate import HAND_PER_FACE_BOX, PlateTrack, plate_index, seated_shoulder
@@ -100,6 +101,10 @@ class Scene:
                                                     rng)
         self.sway = trajectory.head_sway(scenario.frames, self.fps, rng)
         self.lighting = LightingTimeline(scenario.lighting, scenario.frames, self.fps, rng)
+        self.exposure, self.analog_gain, brightness = auto_exposure(
+            self.lighting.gain, self.fps, scenario.camera)
+        self._picture = brightness[:, None] * white_balance(self.lighting.temperature_k,
+                                                            self.fps, scenario.camera)
         self.rig = Rig(L, self.layout.pivot_hand_m, self.wrist_targets[0], float(self.roll[0]),
                        self.fps, SUBSTEPS)
         self.rig.set_posture_now(POSTURES[self.postures[0][1]].vector())
@@ -140,6 +145,16 @@ class Scene:
         if self.plate is None:
             return 0
         return plate_index(self.frame, self.fps, self.plate.fps, self.plate.count)
+
+    def picture_gains(self) -> np.ndarray:
+        """(3,) RGB multipliers that take this frame from neutral light to the picture: the
+        room's light as the camera's exposure, gain and white balance make it."""
+        return self._picture[min(self.frame, self.last_frame)]
+
+    def camera_state(self) -> tuple[float, float]:
+        """(exposure [share of the frame time], analogue gain) of the camera in this frame."""
+        k = min(self.frame, self.last_frame)
+        return float(self.exposure[k]), float(self.analog_gain[k])
 
     def head_offset_px(self) -> tuple[int, int]:
         """Integer head displacement from rest [px] in this frame (0 over a plate: its own)."""

@@ -25,3 +25,15 @@ def test_the_curve_is_the_documented_one_and_zero_noise_is_none():
     assert sigma_curve(np.array([128.0]), 2.0)[0] == pytest.approx(2.0)
     assert sigma_curve(np.array([255.0]), 2.0)[0] == 0.0
     assert _noise_at(128, sigma=0.0) == 0.0
+
+
+def test_more_gain_more_noise():
+    from handsim.render.sensor import NoiseTile
+
+    tile = NoiseTile(1.0, 120, 160, np.random.default_rng(0))
+    stds = []
+    for scale in (1.0, 2.0):
+        frame = np.full((120, 160, 3), 128, np.uint8)
+        tile.apply(frame, np.random.default_rng(1), scale=scale)
+        stds.append(frame.astype(float).std())
+    assert stds[1] == pytest.approx(2 * stds[0], rel=0.15)

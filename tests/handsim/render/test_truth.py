@@ -9,7 +9,7 @@ import numpy as np
 
 from handsim.env import HandTrackingEnv
 from handsim.render.labels import ARM_SKIN, FACE_SKIN, HAND
-from handsim.world.scenario import CameraConfig, Lighting
+from handsim.world.settings import CameraConfig, Lighting
 
 
 def _roll_to(env, frames):

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import cv2
 import numpy as np
 
@@ -56,9 +58,30 @@ def _skin_brightness(env, frames):
     return np.array(out)
 
 
-def test_the_lighting_scenario_changes_skin_brightness_by_a_quarter():
+def test_a_light_change_warms_the_skin_and_the_camera_restores_its_brightness():
     env = HandTrackingEnv("extra/lighting_change")
-    b = _skin_brightness(env, env.scenario.frames)
+    obs, info = env.reset(seed=0)
+    b, r, exposure = [], [], []
+    for frame in range(env.scenario.frames):
+        mask = env.unwrapped.hand_mask()
+        if mask.any():
+            px = obs[mask].astype(float)
+            b.append(px.mean())
+            r.append((px[:, 0] / px.sum(1)).mean())
+        exposure.append(info["camera_exposure"])
+        if frame < env.scenario.frames - 1:
+            obs, _, _, _, info = env.step(np.array([1, 1], np.float32))
+    b, r = np.array(b), np.array(r)
+    assert abs(np.median(b[-60:]) - np.median(b[:60])) < 0.1 * np.median(b[:60])
+    assert np.median(r[-60:]) > np.median(r[:60]) + 0.01  # warmer light, only partly corrected
+    assert exposure[-1] > 1.5 * exposure[0]  # bought with a longer exposure: more blur
+
+
+def test_without_auto_exposure_the_light_change_darkens_the_skin_by_a_quarter():
+    s = load_scenario("extra/lighting_change")
+    s = dataclasses.replace(s, camera=dataclasses.replace(s.camera, auto_exposure=False))
+    env = HandTrackingEnv(s)
+    b = _skin_brightness(env, s.frames)
     start, end = np.nanmedian(b[:60]), np.nanmedian(b[-60:])
     assert end <= 0.75 * start, (start, end)
 
