@@ -18,7 +18,9 @@ face. Each frame here:
    constant-velocity dynamics, mean-shifted on L = skin x motion around the prediction, at half
    resolution. When the flock stops while the hand moved fast (caught on what it crossed), or
    too few features survive, the particles lead and the flock is re-seeded there; otherwise the
-   flock, more precise, leads and stray particles are brought back to it.
+   flock, more precise, leads and stray particles are brought back to it. The flock's output
+   then takes one mean-shift step on L in a hand-sized window (``recentre``): features are
+   densest on the fingers and the palm's edge, the hand's centre is where its skin is.
 4. **Re-detection**: when neither the flock nor the particles see skin (mean L under
    ``lost_below``), the frame is ``lost`` and, from the next frame, skin blobs of the hand's size
    are searched: near the last position for ``near_frames`` frames, then in the whole frame.
@@ -29,9 +31,9 @@ face. Each frame here:
 
 Two hands: the particles lead only from a stuck or lost flock (a second, moving hand beside a
 still tracked one has the likelier window). One parameter set for all suites and clips; each
-value below says where it comes from. Known weakness: the median sits where features are
-densest (the palm), and a bare forearm is skin too: the output can sit 15-30 px from the hand's
-centroid toward the wrist.
+value below says where it comes from. Known weaknesses: a bare forearm is skin too, so more
+re-centring would pull the output toward the wrist; and a hand that leaves the frame while the
+arm stays in view is not declared lost (the flock stays on the arm at the frame's edge).
 """
 
 from __future__ import annotations
@@ -92,6 +94,11 @@ class GuidedParams:
     found_above: float = rng_field(0.0, 1.0, 0.15, "re-detection: a blob this likely is taken")
     near_frames: int = rng_field(0, 10000, 15, "re-detection searches near the last position "
                                  "this many frames (half a second) before the whole frame")
+    recentre: int = rng_field(0, 20, 1, "mean-shift steps of the flock's output on L in a "
+                              "hand-sized window: from where features are densest (the "
+                              "fingers, the palm's edge) toward the skin's centroid; one step "
+                              "(table1: precision at 20 px 0.45 -> 0.62; three pull it onto "
+                              "a bare forearm)")
     learn_every: int = rng_field(1, 10000, 5, "[frames] colour update interval")
     learn_rate: float = rng_field(0.0, 1.0, 0.1, "weight of the new colour model in a blend")
     seed: int = rng_field(0, 2**32 - 1, 0, "seed of the particles and re-seeding")
@@ -175,6 +182,10 @@ class Guided(Tracker):
         margin = self.p.stuck_margin if stuck else self.p.flock_margin
         if fl is not None and flock_rho + margin >= pf_rho:
             out, pts, labels, hand, centres = fl
+            local = self._to_map(out, origin)[0]
+            for _ in range(self.p.recentre):
+                local = likelihood.window_centroid(L, local, self.size / self.p.map_scale)
+            out = local * self.p.map_scale + origin
             best = max(flock_rho, pf_rho)
             strays = (labels < 0) | subflock.strays_of(labels, hand, centres,
                                                        self.p.keep_factor * 2 * self.span)

@@ -100,6 +100,20 @@ def mean_shift(L: np.ndarray, centres: np.ndarray, size: np.ndarray, iterations:
     return c, window_sums(s, x0, y0, x1, y1) / area
 
 
+def window_centroid(L: np.ndarray, centre: np.ndarray, size: np.ndarray) -> np.ndarray:
+    """The centroid of L in the window ``size`` (w, h) around (2,) ``centre`` (map px): one
+    mean-shift step of a single window, from the window's moments (``centre`` if it holds
+    no L)."""
+    half = np.asarray(size, np.float64) / 2
+    x0, y0, x1, y1 = (int(v[0]) for v in window_corners(
+        np.asarray(centre, np.float64)[None], half[None], L.shape[1], L.shape[0]))
+    m = cv2.moments(np.ascontiguousarray(L[y0:y1, x0:x1]))
+    if m["m00"] <= 0:
+        return np.asarray(centre, np.float64).copy()
+    # Pixel i covers [i, i + 1): its centre is i + 0.5, as in mean_shift.
+    return np.array([x0 + m["m10"] / m["m00"] + 0.5, y0 + m["m01"] / m["m00"] + 0.5])
+
+
 def every(image: np.ndarray, s: int) -> np.ndarray:
     """Every s-th pixel of ``image`` (``image[::s, ::s]`` cut to whole multiples of s), by
     OpenCV's nearest-neighbour resize: several times faster than numpy's strided copy of a

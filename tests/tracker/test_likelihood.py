@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import cv2
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -90,3 +91,24 @@ def test_particle_weights_and_drift():
     pos, vel = particles.drift(np.zeros((3, 2)), np.ones((3, 2)), 0.0, 0.0, 0.5,
                                np.random.default_rng(0))
     assert np.array_equal(pos, np.ones((3, 2))) and np.array_equal(vel, np.full((3, 2), 0.5))
+
+
+def test_one_window_centroid_is_one_mean_shift_step():
+    from tracker.likelihood import mean_shift, window_centroid
+
+    L = np.random.default_rng(0).random((80, 100)).astype(np.float32)
+    for c in ([40.3, 30.7], [5.0, 4.0], [97.0, 70.0]):
+        c = np.array(c)
+        size = np.array([30.0, 24.0])
+        assert np.allclose(window_centroid(L, c, size), mean_shift(L, c[None], size[None], 1)[0][0])
+
+
+def test_the_window_centroid_moves_onto_the_skin():
+    from tracker.likelihood import window_centroid
+
+    L = np.zeros((60, 60), np.float32)
+    L[20:40, 30:50] = 1.0  # a blob right of the window's centre
+    out = window_centroid(L, np.array([30.0, 30.0]), np.array([40.0, 40.0]))
+    assert out == pytest.approx([40.0, 30.0])
+    empty = np.zeros((60, 60), np.float32)
+    assert window_centroid(empty, np.array([10.0, 12.0]), np.array([8.0, 8.0])).tolist() == [10, 12]
