@@ -13,7 +13,8 @@ from __future__ import annotations
 from tracker.api import ProtocolError, Tracker, TrackerProtocol, TrackResult
 from tracker.camshift import CamShift, CamShiftParams
 from tracker.fof import FoF, FoFParams
-from tracker.guided import Guided, GuidedParams
+from tracker.guided import Guided
+from tracker.guided_params import GuidedParams
 from tracker.htfoa import HTFOA, HTFOAParams
 from tracker.msepf import MSEPF, MSEPFParams
 from tracker.registry import BENCH, DEFAULT, PUBLISHED, is_import_path, make, names

@@ -38,74 +38,12 @@ arm stays in view is not declared lost (the flock stays on the arm at the frame'
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import cv2
 import numpy as np
 
 from tracker import colour, flock, klt, likelihood, particles, subflock
 from tracker.api import Tracker, TrackResult, box_around
-from tracker.params import check, check_at_most, rng_field
-
-
-@dataclass(frozen=True)
-class GuidedParams:
-    """Defaults: HandVu's for the flock, MSEPF's for the particles, the rest argued here."""
-
-    n_features: int = rng_field(4, 1000, 50, "features in the flock (HandVu)")
-    min_features: int = rng_field(1, 1000, 15, "fewer LK survivors: the flock is re-seeded "
-                                  "where the particles are (HandVu's loss limit)")
-    xi_col: float = rng_field(0.0, 100.0, 3.0, "[px] collision distance (HandVu)")
-    lk_win: int = rng_field(5, 101, 23, "[px] LK window side (HandVu)")
-    lk_levels: int = rng_field(0, 6, 3, "LK pyramid levels (HandVu)")
-    lk_max_error: float = rng_field(1.0, 255.0, 50.0, "cv2 mean abs. patch error (HandVu)")
-    link_factor: float = rng_field(0.01, 10.0, 0.15, "sub-flock link = this x (w + h): a "
-                                   "finger's width, so a hand stays one group")
-    keep_factor: float = rng_field(0.0, 10.0, 0.25, "groups whose centre lies further than this "
-                                   "x (w + h) from the hand group's are re-seeded (xi_nby)")
-    gate_factor: float = rng_field(0.01, 10.0, 0.5, "prediction gate = this x (w + h): a hand "
-                                   "moves less than its size between frames")
-    n_particles: int = rng_field(1, 100000, 64, "particles of the likelihood layer")
-    mean_shift_iterations: int = rng_field(0, 50, 3, "mean-shift steps per particle (MSEPF)")
-    position_noise: float = rng_field(0.0, 5.0, 0.15, "centre noise x (w + h) / 2 (MSEPF)")
-    velocity_noise: float = rng_field(0.0, 5.0, 0.05, "velocity noise x (w + h) / 2 (MSEPF)")
-    velocity_damping: float = rng_field(0.0, 1.0, 0.7, "velocity kept per frame (MSEPF)")
-    motion_floor: float = rng_field(0.0, 1.0, 0.5, "weight of still skin pixels (MSEPF)")
-    motion_threshold: float = rng_field(0.0, 255.0, 12.0, "grey change that is motion (MSEPF)")
-    likelihood_sharpness: float = rng_field(0.0, 1000.0, 12.0, "lambda of the weights (MSEPF)")
-    map_scale: int = rng_field(1, 8, 2, "likelihood map on every map_scale-th pixel: a hand "
-                               "is tens of px wide, half resolution loses nothing of it")
-    search_factor: float = rng_field(1.0, 10.0, 2.0, "likelihood map covers the prediction "
-                                     "+/- this x the box, and every particle's window")
-    flock_margin: float = rng_field(0.0, 1.0, 1.0, "the particles lead where their window's "
-                                    "mean L beats the flock's by this; 1: only when the flock "
-                                    "is stuck or lost (a second, moving hand beside a still "
-                                    "tracked one has the likelier window)")
-    stuck_margin: float = rng_field(0.0, 1.0, 0.02, "... and by this when the flock is stuck")
-    fast_factor: float = rng_field(0.0, 10.0, 0.25, "a flock is stuck when it moves less than "
-                                   "a quarter of the output's velocity, and that is more than "
-                                   "this x (w + h) / 2 a frame")
-    velocity_smoothing: float = rng_field(0.0, 0.99, 0.5, "share of the old velocity kept "
-                                          "when the output moves")
-    lost_below: float = rng_field(0.0, 1.0, 0.08, "lost when the best window's mean L is "
-                                  "less (MSEPF)")
-    blob_threshold: float = rng_field(0.0, 1.0, 0.25, "re-detection: skin blobs where L is "
-                                      "above this (half a still skin pixel's)")
-    found_above: float = rng_field(0.0, 1.0, 0.15, "re-detection: a blob this likely is taken")
-    near_frames: int = rng_field(0, 10000, 15, "re-detection searches near the last position "
-                                 "this many frames (half a second) before the whole frame")
-    recentre: int = rng_field(0, 20, 1, "mean-shift steps of the flock's output on L in a "
-                              "hand-sized window: from where features are densest (the "
-                              "fingers, the palm's edge) toward the skin's centroid; one step "
-                              "(table1: precision at 20 px 0.45 -> 0.62; three pull it onto "
-                              "a bare forearm)")
-    learn_every: int = rng_field(1, 10000, 5, "[frames] colour update interval")
-    learn_rate: float = rng_field(0.0, 1.0, 0.1, "weight of the new colour model in a blend")
-    seed: int = rng_field(0, 2**32 - 1, 0, "seed of the particles and re-seeding")
-
-    def __post_init__(self) -> None:
-        check(self)
-        check_at_most(self, "min_features", "n_features")
+from tracker.guided_params import GuidedParams
 
 
 class Guided(Tracker):

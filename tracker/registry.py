@@ -25,7 +25,8 @@ from tracker import opencv
 from tracker.api import ProtocolError, Tracker, Wrapped
 from tracker.camshift import CamShift, CamShiftParams
 from tracker.fof import FoF, FoFParams
-from tracker.guided import Guided, GuidedParams
+from tracker.guided import Guided
+from tracker.guided_params import GuidedParams
 from tracker.htfoa import HTFOA, HTFOAParams
 from tracker.msepf import MSEPF, MSEPFParams
 from tracker.params import build
