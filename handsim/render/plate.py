@@ -17,6 +17,10 @@ few frames and smoothed (:func:`handsim.world.plate.smooth_faces`), or given as
 
 from __future__ import annotations
 
+import contextlib
+import os
+import sys
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -109,7 +113,27 @@ def _image(path: Path) -> np.ndarray:
     return cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
 
 
+@contextlib.contextmanager
+def _no_ffmpeg_output() -> Iterator[None]:
+    """Silence file descriptor 2, where FFmpeg writes from C about a file it cannot decode:
+    what is wrong with the plate is said once, in our own line."""
+    sys.stderr.flush()
+    saved, null = os.dup(2), os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(null, 2)
+        yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        os.close(null)
+
+
 def _video(path: Path, first: int, last: int | None) -> tuple[list[np.ndarray], float, int]:
+    with _no_ffmpeg_output():
+        return _decode(path, first, last)
+
+
+def _decode(path: Path, first: int, last: int | None) -> tuple[list[np.ndarray], float, int]:
     cap = cv2.VideoCapture(str(path))
     try:
         if not cap.isOpened():

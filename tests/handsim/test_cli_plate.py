@@ -88,6 +88,8 @@ def test_record_plate_warns_of_a_moving_hand(tmp_path, capsys):
      "no face found"),
     (["render", "quick/001", "--plate", "PLATE", "--out", "PLATE", "--truth", "a.csv"],
      "would overwrite the input"),
+    (["render", "quick/001", "--plate", "TEXT", "--out", "a.mp4", "--truth", "a.csv"],
+     "not a video OpenCV can read"),  # and FFmpeg's own complaint is not printed
     (["track", "--source", "PLATE", "--augment", "quick/999", "--out", "t.csv"],
      "unknown scenario"),
     (["record-plate", "--source", "nowhere.mp4", "--out", "me"], "does not exist"),
@@ -100,7 +102,9 @@ def test_plate_mistakes_are_one_line_and_exit_2(plate_video, tmp_path, argv, say
     wall.mkdir()
     for k in range(3):
         cv2.imwrite(str(wall / f"{k}.png"), np.full((480, 640, 3), 128, np.uint8))
-    sub = {"PLATE": str(plate_video[0]), "WALL": str(wall)}
+    text = tmp_path / "notes.mp4"
+    text.write_text("not a video")
+    sub = {"PLATE": str(plate_video[0]), "WALL": str(wall), "TEXT": str(text)}
     before = plate_video[0].read_bytes()
     p = subprocess.run([sys.executable, "-m", "handsim.cli", *[sub.get(a, a) for a in argv]],
                        capture_output=True, text=True, cwd=tmp_path)
