@@ -264,6 +264,7 @@ class HandTrackingEnv(gym.Env):
 
     def _info(self, *, on_hand: bool, velocity: np.ndarray) -> dict[str, Any]:
         t = self._truth
+        exposure, gain = self._scene.camera_state()
         return {
             "frame": int(self._scene.frame),
             "hand_centroid": np.array(t.centroid, dtype=np.float64),
@@ -274,8 +275,8 @@ class HandTrackingEnv(gym.Env):
             "hand_velocity": np.asarray(velocity, dtype=np.float64).copy(),
             "on_hand": bool(on_hand),
             "light_gain": float(self._scene.lighting.gain[self._scene.frame]),
-            "camera_exposure": self._scene.camera_state()[0],
-            "camera_gain": self._scene.camera_state()[1],
+            "camera_exposure": exposure,
+            "camera_gain": gain,
             "hand_keypoints": np.array(self._layer.keypoints, dtype=np.float64),
             "hand_keypoints_visible": gt.keypoint_visibility(self._layer, self._frame.shape[:2]),
             "scenario": self.scenario.name,

@@ -146,18 +146,27 @@ def plate_options(p: argparse.ArgumentParser) -> None:
                    help="only the plate's frames A to B (0-based, both included)")
 
 
-def over_plate(scenario, ns: argparse.Namespace):
-    """``scenario`` over ``--plate`` (if given), the plate's frames ``--plate-frames``."""
-    from dataclasses import replace
+def plate_path(ns: argparse.Namespace):
+    """``--plate`` as an existing path, or None; ``--plate-frames`` alone is a mistake."""
     from pathlib import Path
 
     if ns.plate is None:
         if ns.plate_frames is not None:
             raise HandsimError("--plate-frames needs --plate (the clip whose frames it picks)")
-        return scenario
+        return None
     path = Path(ns.plate)
     if not path.exists():
         raise HandsimError(f"--plate {ns.plate} does not exist: give a video or a folder of "
                            "frames of a person with no hand in view (handtrack record-plate)")
+    return path
+
+
+def over_plate(scenario, ns: argparse.Namespace):
+    """``scenario`` over ``--plate`` (if given), the plate's frames ``--plate-frames``."""
+    from dataclasses import replace
+
+    path = plate_path(ns)
+    if path is None:
+        return scenario
     scene = replace(scenario.scene, plate=str(path.resolve()), plate_frames=ns.plate_frames)
     return replace(scenario, scene=scene)

@@ -16,8 +16,7 @@ from handsim.eval import outputs
 def _suite_over_plate(ns: argparse.Namespace):
     """The suite to run and its name: ``--suite`` as given, or its scenarios over ``--plate``
     (named ``SUITE over PLATE``, so that its results are another run's)."""
-    if ns.plate is None:
-        a.over_plate(None, ns)  # --plate-frames alone is a mistake
+    if a.plate_path(ns) is None:
         return ns.suite, ns.suite
     from handsim.eval.bench import load_suite
 

@@ -19,7 +19,7 @@ import numpy as np
 from handsim.errors import HandsimError
 from handsim.render.faces import FaceCascade
 from handsim.render.plate import fit_frame
-from handsim.world.colour import SKIN_LOCUS_G, SKIN_LOCUS_R
+from handsim.world.colour import skin_locus_mask
 
 #: Every this many frames is searched for the face (near where it was), every CROWD_EVERY-th
 #: of those over the whole frame for other faces. The cascade misses a face now and then
@@ -132,11 +132,7 @@ def moving_hand(frame: np.ndarray, grey: np.ndarray, prev: np.ndarray,
                 face: np.ndarray) -> bool:
     """Whether a skin-coloured region that moved since ``prev`` is hand-sized and away from the
     ``face`` box."""
-    f = frame.astype(np.float32)
-    total = np.maximum(f.sum(axis=2), 1.0)
-    r, g = f[..., 0] / total, f[..., 1] / total
-    skin = ((r >= SKIN_LOCUS_R[0]) & (r <= SKIN_LOCUS_R[1]) & (g >= SKIN_LOCUS_G[0])
-            & (g <= SKIN_LOCUS_G[1]) & (grey > DARK_DN))
+    skin = skin_locus_mask(frame) & (grey > DARK_DN)
     moved = cv2.absdiff(grey, prev) > MOTION_DN
     mask = cv2.morphologyEx((skin & moved).astype(np.uint8), cv2.MORPH_OPEN,
                             np.ones((3, 3), np.uint8))

@@ -2,7 +2,7 @@
 
 OpenCV's headless wheel has no cascade classifier; scikit-image ships a frontal-face LBP cascade
 (``skimage.data.lbp_frontal_face_cascade_filename()``). A search over a 640x480 frame takes
-about 0.04 s, so callers search some frames and smooth or hold the box between them.
+0.08-0.12 s here, so callers search some frames and smooth or hold the box between them.
 """
 
 from __future__ import annotations
@@ -31,7 +31,8 @@ class FaceCascade:
         """The largest face's box (x, y, w, h) [px of ``frame``], or None.
 
         ``near``: a box the face was in lately; the face is first looked for around it, at
-        sizes near its own (a tenth of the cost of a whole-frame search), then everywhere.
+        sizes near its own (so that the same face is followed, not a larger one elsewhere),
+        then everywhere.
         """
         if near is not None and np.all(np.isfinite(near)):
             x, y, w, h = near

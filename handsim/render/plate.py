@@ -32,14 +32,15 @@ from handsim.render.faces import FaceCascade
 from handsim.render.sensor import temporal_noise
 from handsim.render.skin import REGION_TINT
 from handsim.world.camera import FRAME_H, FRAME_W
-from handsim.world.colour import SKIN_LOCUS_G, SKIN_LOCUS_R, chromaticity
+from handsim.world.colour import skin_locus_mask
 from handsim.world.plate import PlateTrack, smooth_faces
 from handsim.world.settings import SceneConfig
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp")
 #: A frame folder plays at this rate [fps] (a webcam's).
 FOLDER_FPS = 30.0
-#: The face is searched every this many seconds of plate (0.04 s a search), smoothed between.
+#: The face is searched every this many seconds of plate (0.08-0.12 s a search), smoothed
+#: between.
 FACE_EVERY_S = 0.2
 #: The skin sample: the face box's inner part, as fractions of its width and height (cheeks,
 #: nose and mouth; below the eyes and brows, inside the jaw).
@@ -51,6 +52,9 @@ GAIN_LIMITS = (0.5, 2.0)
 #: Light direction from the face: a left-right brightness change of this share of the mean
 #: puts the light this far from overhead; skin darker than DARK_DN is hair or shadow.
 SIDE_LIGHT_CHANGE, SIDE_LIGHT_DEG, DARK_DN = 0.3, 45.0, 40
+#: The plate's noise is read from this many pairs of consecutive frames at most (0.006 s a
+#: pair; a 10 s plate has 299).
+NOISE_PAIRS = 30
 #: Fewer skin pixels than this in the face box: no skin measured (the scenario's is kept).
 MIN_SKIN_PIXELS = 50
 
@@ -173,10 +177,10 @@ def measure_plate(frames: list[np.ndarray], fps: float, scene: SceneConfig,
     if skin is not None:
         filled = np.where(seen[:, None], colours, skin)
         gains = np.clip(filled / np.maximum(skin, 1e-6), *GAIN_LIMITS)
+    mid = len(frames) // 2
     light = scene.plate_light_deg
     if light is None:
-        light = light_azimuth(frames[len(frames) // 2], faces[len(frames) // 2])
-    mid = len(frames) // 2
+        light = light_azimuth(frames[mid], faces[mid])
     return Plate(source, tuple(frames), PlateTrack(faces, fps, float(light)),
                  None if skin is None else skin / np.asarray(REGION_TINT["face"]),
                  shirt_colour(frames[mid], faces[mid]), gains, plate_noise(frames))
@@ -199,21 +203,22 @@ def _faces(frames, fps, given, source) -> np.ndarray:
     return smooth_faces(boxes, fps / every)
 
 
-def _skin_box(frame: np.ndarray, box: np.ndarray) -> np.ndarray:
+def _box_part(shape: tuple[int, ...], box: np.ndarray, part: tuple[float, float, float, float]
+              ) -> tuple[int, int, int, int]:
+    """(x0, x1, y0, y1), clipped to the frame, of ``part`` (x0, x1, y0, y1 as fractions of
+    the box's width and height, from its top-left corner) of ``box`` (x, y, w, h)."""
     x, y, w, h = box
-    fx0, fx1, fy0, fy1 = SKIN_BOX
-    x0, x1 = int(max(x + fx0 * w, 0)), int(min(x + fx1 * w, frame.shape[1]))
-    y0, y1 = int(max(y + fy0 * h, 0)), int(min(y + fy1 * h, frame.shape[0]))
-    return frame[y0:max(y1, y0), x0:max(x1, x0)]
+    fx0, fx1, fy0, fy1 = part
+    x0, x1 = int(max(x + fx0 * w, 0)), int(min(x + fx1 * w, shape[1]))
+    y0, y1 = int(max(y + fy0 * h, 0)), int(min(y + fy1 * h, shape[0]))
+    return x0, max(x1, x0), y0, max(y1, y0)
 
 
 def _skin_pixels(frame: np.ndarray, box: np.ndarray) -> np.ndarray:
     """(K, 3) float pixels of the inner face box whose chromaticity is on the skin locus."""
-    px = _skin_box(frame, box).reshape(-1, 3).astype(np.float64)
-    r, g = chromaticity(px).T
-    ok = ((r >= SKIN_LOCUS_R[0]) & (r <= SKIN_LOCUS_R[1]) & (g >= SKIN_LOCUS_G[0])
-          & (g <= SKIN_LOCUS_G[1]) & (px.max(1) < 250) & (px.min(1) > 5))
-    return px[ok]
+    x0, x1, y0, y1 = _box_part(frame.shape, box, SKIN_BOX)
+    px = frame[y0:y1, x0:x1].reshape(-1, 3).astype(np.float64)
+    return px[skin_locus_mask(px) & (px.max(1) < 250) & (px.min(1) > 5)]
 
 
 def _skin_mean(frame: np.ndarray, box: np.ndarray) -> np.ndarray:
@@ -224,13 +229,10 @@ def _skin_mean(frame: np.ndarray, box: np.ndarray) -> np.ndarray:
 def shirt_colour(frame: np.ndarray, box: np.ndarray) -> np.ndarray:
     """The median colour of the chest below the face (SHIRT_BOX), or of the frame's bottom
     strip if the chest is out of view."""
-    x, y, w, h = box
-    fx0, fx1, fy0, fy1 = SHIRT_BOX
-    x0, x1 = int(max(x + fx0 * w, 0)), int(min(x + fx1 * w, frame.shape[1]))
-    y0, y1 = int(max(y + fy0 * h, 0)), int(min(y + fy1 * h, frame.shape[0]))
+    x0, x1, y0, y1 = _box_part(frame.shape, box, SHIRT_BOX)
     if x1 - x0 < 4 or y1 - y0 < 4:
-        x0, x1, y0, y1 = int(max(x, 0)), int(min(x + w, frame.shape[1])), frame.shape[0] - 8, \
-            frame.shape[0]
+        x0, x1, _, _ = _box_part(frame.shape, box, (0.0, 1.0, 0.0, 1.0))
+        y0, y1 = frame.shape[0] - 8, frame.shape[0]
     return np.median(frame[y0:y1, x0:x1].reshape(-1, 3), axis=0)
 
 
@@ -242,13 +244,11 @@ def light_azimuth(frame: np.ndarray, box: np.ndarray) -> float:
     SIDE_LIGHT_CHANGE of the mean across the face puts the light SIDE_LIGHT_DEG from
     overhead, toward the brighter side; rooms are lit from above.
     """
-    x, y, w, h = box
-    x0, y0 = int(max(x, 0)), int(max(y, 0))
-    patch = frame[y0:int(min(y + h, frame.shape[0])), x0:int(min(x + w, frame.shape[1]))]
+    w, h = box[2], box[3]
+    x0, x1, y0, y1 = _box_part(frame.shape, box, (0.0, 1.0, 0.0, 1.0))
+    patch = frame[y0:y1, x0:x1]
     grey = cv2.cvtColor(np.ascontiguousarray(patch), cv2.COLOR_RGB2GRAY).astype(np.float64)
-    r, g = chromaticity(patch.astype(np.float64)).transpose(2, 0, 1)
-    skin = ((r >= SKIN_LOCUS_R[0]) & (r <= SKIN_LOCUS_R[1]) & (g >= SKIN_LOCUS_G[0])
-            & (g <= SKIN_LOCUS_G[1]) & (grey > DARK_DN))
+    skin = skin_locus_mask(patch) & (grey > DARK_DN)
     yy, xx = np.nonzero(skin)
     if len(xx) < MIN_SKIN_PIXELS:
         return 90.0
@@ -259,9 +259,12 @@ def light_azimuth(frame: np.ndarray, box: np.ndarray) -> float:
 
 
 def plate_noise(frames: list[np.ndarray]) -> float | None:
-    """The plate's temporal noise at mid grey [DN]: the median over consecutive frame pairs
-    (:func:`~handsim.render.sensor.temporal_noise`); None with too few frames or still blocks."""
-    grey = [cv2.cvtColor(f, cv2.COLOR_RGB2GRAY) for f in frames]
-    pairs = (temporal_noise(a, b).get("mid") for a, b in zip(grey, grey[1:], strict=False))
+    """The plate's temporal noise at mid grey [DN]: the median over up to NOISE_PAIRS pairs of
+    consecutive frames spread over the plate (:func:`~handsim.render.sensor.temporal_noise`);
+    None with too few frames or still blocks."""
+    starts = np.unique(np.linspace(0, len(frames) - 2, NOISE_PAIRS).round().astype(int)) \
+        if len(frames) > 1 else []
+    grey = lambda k: cv2.cvtColor(frames[k], cv2.COLOR_RGB2GRAY)  # noqa: E731
+    pairs = (temporal_noise(grey(k), grey(k + 1)).get("mid") for k in starts)
     mids = [m for m in pairs if m is not None]
     return float(np.median(mids)) if mids else None

@@ -37,7 +37,6 @@ class PlateBackdrop:
     def show(self, index: int, frame: np.ndarray | None = None,
              face: np.ndarray | None = None) -> None:
         """Show plate frame ``index``, or a given ``frame`` and ``face`` box (a live camera's)."""
-        self.index = index
         self.rgb = self.plate.frames[index] if frame is None else frame
         self.face = self.plate.track.faces[index] if face is None else np.asarray(face, float)
 
@@ -67,9 +66,8 @@ class Renderer:
             tone = plate.skin_rgb
         self.static = StaticLayers(scene, tone, rng) if plate is None else None
         self.arm = ArmLayer(scene, tone, rng, plate.shirt_rgb if own else None)
-        sigma = sc.camera.noise_sigma
-        if plate is not None:
-            sigma = plate.noise_sigma if plate.noise_sigma is not None else sc.camera.noise_sigma
+        measured = None if plate is None else plate.noise_sigma  # the plate's own, if read
+        sigma = sc.camera.noise_sigma if measured is None else measured
         self.noise = sensor.NoiseTile(sigma, self.height, self.width, rng)
 
     def render(self, rng: np.random.Generator, blur_px: tuple[float, float],

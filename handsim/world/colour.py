@@ -24,9 +24,15 @@ def chromaticity(rgb: np.ndarray) -> np.ndarray:
     return rgb[..., :2] / np.maximum(rgb.sum(-1, keepdims=True), 1e-9)
 
 
+def skin_locus_mask(rgb: np.ndarray) -> np.ndarray:
+    """(...) bool: which of the (..., 3) RGB values have a chromaticity on the skin locus."""
+    r, g = np.moveaxis(chromaticity(rgb), -1, 0)
+    return (r >= SKIN_LOCUS_R[0]) & (r <= SKIN_LOCUS_R[1]) & (g >= SKIN_LOCUS_G[0]) & (
+        g <= SKIN_LOCUS_G[1])
+
+
 def in_skin_locus(rgb: np.ndarray) -> bool:
-    r, g = chromaticity(rgb)
-    return SKIN_LOCUS_R[0] <= r <= SKIN_LOCUS_R[1] and SKIN_LOCUS_G[0] <= g <= SKIN_LOCUS_G[1]
+    return bool(skin_locus_mask(rgb))
 
 
 def blackbody_rgb(kelvin: float) -> np.ndarray:

@@ -16,7 +16,8 @@ import numpy as np
 #: real seated webcam user (webcam_seated, open-hand frames) the hand is 1.08-1.25 times the
 #: LBP cascade's face box height, median 1.09, with the hand a little before the face.
 HAND_PER_FACE_BOX = 1.1
-#: The face box is smoothed over this many seconds (the cascade's box jitters by 5-10 %).
+#: The face box is smoothed over this many seconds (the cascade's box jumps between its search
+#: scales: 84-141 px on a still drawn face).
 FACE_SMOOTH_S = 1.0
 
 
@@ -39,8 +40,7 @@ class PlateTrack:
 
     def centres(self, frames: int, fps: float) -> np.ndarray:
         """(frames, 2) face centres [px] at each scenario frame."""
-        idx = np.array([plate_index(k, fps, self.fps, self.count) for k in range(frames)])
-        f = self.faces[idx]
+        f = self.faces[plate_indices(np.arange(frames), fps, self.fps, self.count)]
         return f[:, :2] + f[:, 2:] / 2
 
     @property
@@ -48,15 +48,21 @@ class PlateTrack:
         return float(np.median(self.faces[:, 3]))
 
 
-def plate_index(frame: int, fps: float, plate_fps: float, count: int) -> int:
-    """The plate frame shown at scenario frame ``frame``: resampled from ``fps`` to the plate's
+def plate_indices(frames: np.ndarray, fps: float, plate_fps: float, count: int) -> np.ndarray:
+    """The plate frames shown at scenario ``frames``: resampled from ``fps`` to the plate's
     rate (nearest frame), then played forward and back over the ``count`` frames."""
+    frames = np.asarray(frames)
     if count <= 1:
-        return 0
-    j = int(np.floor(frame * plate_fps / fps + 0.5))  # nearest, halves up (not to even)
+        return np.zeros(frames.shape, np.intp)
+    j = np.floor(frames * plate_fps / fps + 0.5).astype(np.intp)  # nearest, halves up
     period = 2 * (count - 1)
     j %= period
-    return j if j < count else period - j
+    return np.where(j < count, j, period - j)
+
+
+def plate_index(frame: int, fps: float, plate_fps: float, count: int) -> int:
+    """:func:`plate_indices` of one frame."""
+    return int(plate_indices(np.array([frame]), fps, plate_fps, count)[0])
 
 
 def smooth_faces(boxes: np.ndarray, fps: float) -> np.ndarray:

@@ -67,15 +67,20 @@ def make_layout(scenario: Scenario, camera: Camera, rng: np.random.Generator,
     shoulder_px = np.array(face) + np.array(RIGHT_SHOULDER_M) * s_body
     pivot_px = np.array(face) + np.array(RIGHT_ARM_PIVOT_M) * s_body
     if plate is not None:
-        given = scenario.scene.shoulder
-        shoulder_px = (np.array(given, float) if given is not None else
-                       seated_shoulder(face, RIGHT_SHOULDER_M, s_body, camera.height))
-        pivot_px = (shoulder_px + (np.subtract(RIGHT_ARM_PIVOT_M, RIGHT_SHOULDER_M)) * s_body
-                    if given is not None else
-                    seated_shoulder(face, RIGHT_ARM_PIVOT_M, s_body, camera.height))
+        shoulder_px, pivot_px = _plate_arm(scenario.scene.shoulder, face, s_body, camera.height)
     return Layout(face, d_body, d_hand, s_body, camera.scale(d_hand),
                   camera.unproject(np.array(face), d_hand),
                   camera.unproject(shoulder_px, d_hand), camera.unproject(pivot_px, d_hand))
+
+
+def _plate_arm(given, face, s_body: float, height: int) -> tuple[np.ndarray, np.ndarray]:
+    """(shoulder, pivot) [px] of the arm over a plate: from a ``given`` shoulder, the pivot the
+    body model's distance below it; else both below the face, at or under the bottom edge."""
+    if given is not None:
+        shoulder = np.array(given, float)
+        return shoulder, shoulder + np.subtract(RIGHT_ARM_PIVOT_M, RIGHT_SHOULDER_M) * s_body
+    return (seated_shoulder(face, RIGHT_SHOULDER_M, s_body, height),
+            seated_shoulder(face, RIGHT_ARM_PIVOT_M, s_body, height))
 
 
 class Scene:
