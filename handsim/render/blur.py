@@ -12,6 +12,7 @@ import cv2
 import numpy as np
 
 from handsim.render.person import composite
+from handsim.render.shading import downscale, upscale
 
 #: Halving passes of the motion blur (2**passes taps along the smear); smears up to
 #: BLUR_SHORT_PX get two passes; from BLUR_HALF_RES_PX on they are computed at half resolution.
@@ -44,7 +45,7 @@ def motion_blur(rgb: np.ndarray, alpha: np.ndarray, dx: float, dy: float
     half = length >= BLUR_HALF_RES_PX
     scale = 2 if half else 1
     if half:
-        rgba = cv2.resize(rgba, (w // 2, h // 2), interpolation=cv2.INTER_AREA)
+        rgba = downscale(rgba, 2)
     size = (rgba.shape[1], rgba.shape[0])
     passes = BLUR_PASSES if length > BLUR_SHORT_PX else 2
     sx, sy = -dx / 2 / scale, -dy / 2 / scale
@@ -54,7 +55,7 @@ def motion_blur(rgb: np.ndarray, alpha: np.ndarray, dx: float, dy: float
         rgba = cv2.addWeighted(rgba, 0.5, shifted, 0.5, 0.0)
         sx, sy = sx / 2, sy / 2
     if half:
-        rgba = cv2.resize(rgba, (w, h), interpolation=cv2.INTER_LINEAR)
+        rgba = upscale(rgba, 2, (h, w))
     # The taps span [-(1 - 2**-passes) d, 0]; move their middle back onto the frame time.
     centre = (1 - 2.0**-passes) / 2
     offset = (int(round(dx * centre)), int(round(dy * centre)))

@@ -79,17 +79,27 @@ class Canvases:
     def __post_init__(self) -> None:
         # The canvases' origins are whole pixels: fix(p - o) == fix(p) - fix(o), exactly.
         self._at = [fix(o) for o in (self.corigin, self.origin, self.dorigin)]
+        self._raised = False  # nothing raised yet: filling it with 0 would change nothing
+
+    def local(self, fixed: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Fixed-point points [frame] on the colour, label and detail canvases."""
+        return tuple(fixed - at for at in self._at)
 
     def fill(self, poly: np.ndarray, colour, part: int, convex: bool = True) -> None:
         """One polygon [px, frame] of hand part ``part`` on every canvas, clearing the detail
         beneath it (the label canvas takes the hand from the parts: :meth:`finish`)."""
-        f = fix(poly)
-        c, o, d = (f - at for at in self._at)
+        self.fill_local(self.local(fix(poly)), colour, part, convex)
+
+    def fill_local(self, polys: tuple[np.ndarray, np.ndarray, np.ndarray], colour, part: int,
+                   convex: bool = True) -> None:
+        """:meth:`fill` for a polygon already on the canvases (:meth:`local`)."""
+        c, o, d = polys
         fill = cv2.fillConvexPoly if convex else _fill
         fill(self.rgb, c, colour, cv2.LINE_AA, SHIFT)
         fill(self.alpha, c, 255, cv2.LINE_AA, SHIFT)
         fill(self.detail, d, 128, cv2.LINE_AA, SHIFT)
-        fill(self.raised, d, 0, cv2.LINE_AA, SHIFT)
+        if self._raised:
+            fill(self.raised, d, 0, cv2.LINE_AA, SHIFT)
         fill(self.parts, o, part, cv2.LINE_8, SHIFT)
 
     def finish(self) -> None:
@@ -97,20 +107,20 @@ class Canvases:
         np.putmask(self.label, self.parts > 0, HAND)
 
     def rim(self, polys: list[np.ndarray], width: int) -> None:
-        """The edge the union of ``polys`` makes over what it covers: their outlines darken
-        the detail just outside them (inside, the detail is cleared again); they are raised."""
+        """The edge the union of ``polys`` (detail-canvas fixed point) makes over what it
+        covers: their outlines darken the detail just outside them (inside, the detail is
+        cleared again); they are raised."""
         if not polys:
             return
-        c = [fix(p) - self._at[2] for p in polys]
-        cv2.polylines(self.detail, c, True, RIM_SHADE, 2 * width, cv2.LINE_AA, SHIFT)
-        for poly in c:  # one at a time: fillPoly leaves where contours overlap unfilled
+        cv2.polylines(self.detail, polys, True, RIM_SHADE, 2 * width, cv2.LINE_AA, SHIFT)
+        for poly in polys:  # one at a time: fillPoly leaves where contours overlap unfilled
             cv2.fillConvexPoly(self.detail, poly, 128, cv2.LINE_AA, SHIFT)
             cv2.fillConvexPoly(self.raised, poly, 255, cv2.LINE_AA, SHIFT)
+        self._raised = True
 
     def crease(self, lines: list[np.ndarray], width: int) -> None:
-        """Polylines [px, frame] that darken the detail canvas."""
-        cv2.polylines(self.detail, [fix(line) - self._at[2] for line in lines], False,
-                      CREASE_SHADE, width, cv2.LINE_AA, SHIFT)
+        """Polylines (detail-canvas fixed point) that darken the detail canvas."""
+        cv2.polylines(self.detail, lines, False, CREASE_SHADE, width, cv2.LINE_AA, SHIFT)
 
 
 def draw_hand(cv: Canvases, pose: HandPose, px: dict, colours: dict, hand_px: float,
@@ -123,33 +133,37 @@ def draw_hand(cv: Canvases, pose: HandPose, px: dict, colours: dict, hand_px: fl
     c = colours
     rim = max(1, int(round(RIM_WIDTH * hand_px)))
     thin = max(1, int(round(CREASE_WIDTH * hand_px)))
+    widths = np.asarray(FINGER_WIDTHS[:4], float) * hand_px
+    thumb_w = THUMB_WIDTH * hand_px
+    # All geometry first, in one fixed-point array per canvas, then only drawing calls.
+    polys = cv.local(fix(shape.hand_polygons(px["fingers"], px["thumb"], widths, thumb_w)))
+    creases = cv.local(fix(_joint_creases(
+        np.concatenate([px["fingers"], px["thumb"][None]]), np.append(widths, thumb_w))))[2]
     cv.fill(px["palm"], c["palm"], PALM_PART, convex=False)
-    cv.crease(palm_lines, thin)
+    cv.crease([line for line in cv.local(fix(np.asarray(palm_lines)))[2]], thin)
     back = pose.finger_flexion > math.pi / 2
     for f in range(4):
         joints = px["fingers"][f]
-        width = FINGER_WIDTHS[f] * hand_px
-        polys = shape.finger_polygons(joints, width)
         order = (2, 1, 0) if pose.finger_flexion[f, 1] > CURLED else (0, 1, 2)
         for p in order:
             colour = c["back"] if back[f, p] else c["tip"] if p == 2 else c["palm"]
-            cv.fill(polys[p], colour, finger_part(f, p))
+            cv.fill_local(tuple(k[f, p] for k in polys), colour, finger_part(f, p))
             if p == 2 and pose.finger_flexion[f, 2] > NAIL_FLEXION:
                 _nail(cv.rgb, joints[2] + 0.6 * (joints[3] - joints[2]) - cv.corigin,
-                      0.3 * width, c["nail"])
-        over = [polys[p] for p in range(3) if pose.finger_flexion[f, p] > OVER_FLEXION]
-        cv.rim(over, rim)
-        cv.crease(list(_joint_creases(joints, width)), thin)
+                      0.3 * widths[f], c["nail"])
+        cv.rim([polys[2][f, p] for p in range(3) if pose.finger_flexion[f, p] > OVER_FLEXION],
+               rim)
+        cv.crease(list(creases[f]), thin)
     for web in shape.finger_webs(px["fingers"]):
         cv.fill(web, c["palm"], PALM_PART, convex=False)
     cv.fill(shape.thumb_web(px["thumb"], px["palm"][INDEX_CORNER]), c["palm"], PALM_PART,
             convex=False)
-    thumb = shape.thumb_polygons(px["thumb"], THUMB_WIDTH * hand_px)
-    for p, poly in enumerate(thumb):
-        cv.fill(poly, c["tip"] if p == 2 else c["palm"], thumb_part(p))
-    cv.rim(thumb[1:], rim)
-    cv.crease(list(_joint_creases(px["thumb"], THUMB_WIDTH * hand_px)), thin)
-    _thumb_nail(cv.rgb, px["thumb"] - cv.corigin, THUMB_WIDTH * hand_px, c["nail"])
+    for p in range(3):
+        cv.fill_local(tuple(k[4, p] for k in polys), c["tip"] if p == 2 else c["palm"],
+                      thumb_part(p))
+    cv.rim([polys[2][4, p] for p in (1, 2)], rim)
+    cv.crease(list(creases[4]), thin)
+    _thumb_nail(cv.rgb, px["thumb"] - cv.corigin, thumb_w, c["nail"])
     cv.finish()
 
 
@@ -157,12 +171,15 @@ def _fill(canvas: np.ndarray, poly: np.ndarray, colour, line_type: int, shift: i
     cv2.fillPoly(canvas, [poly], colour, line_type, shift)
 
 
-def _joint_creases(joints: np.ndarray, width: float):
-    """Short strokes across a finger at its two middle joints (PIP and DIP folds)."""
-    for j in (1, 2):
-        d = joints[j + 1] - joints[j - 1]
-        n = np.array([-d[1], d[0]]) / max(float(np.hypot(*d)), 1e-6)
-        yield np.array([joints[j] + 0.34 * width * n, joints[j] - 0.34 * width * n])
+def _joint_creases(chains: np.ndarray, widths: np.ndarray) -> np.ndarray:
+    """Short strokes across each of C chains (C, 4, 2) of widths (C,) [px] at its two middle
+    joints (PIP and DIP folds): (C, 2, 2, 2) [px]."""
+    d = chains[:, 2:] - chains[:, :2]  # across joint j: from joint j - 1 to joint j + 1
+    n = np.stack([-d[..., 1], d[..., 0]], axis=-1) / np.maximum(
+        np.hypot(d[..., 0], d[..., 1]), 1e-6)[..., None]
+    half = 0.34 * widths[:, None, None] * n
+    mid = chains[:, 1:3]
+    return np.stack([mid + half, mid - half], axis=2)
 
 
 def _nail(rgb: np.ndarray, centre: np.ndarray, radius: float, colour) -> None:

@@ -27,44 +27,57 @@ ARC_POINTS = 9  # points on each rounded end
 _ARC = np.linspace(0.0, 1.0, ARC_POINTS)  # where each rounded end's points lie on its arc
 
 
-def chain(joints: np.ndarray, radii: np.ndarray) -> list[np.ndarray]:
-    """The K segments of a chain of K + 1 ``joints`` (px) with ``radii`` at them, each the
-    hull of its two joint circles; a segment seen end-on (shorter than its radii differ) is
-    the larger circle."""
-    a, b = joints[:-1], joints[1:]
-    ra, rb = radii[:-1, None], radii[1:, None]
+def chains(joints: np.ndarray, radii: np.ndarray) -> np.ndarray:
+    """The segments of C chains of K + 1 ``joints`` (C, K + 1, 2) [px] with ``radii``
+    (C, K + 1) at them, as (C, K, 2 * ARC_POINTS, 2) polygons: each the hull of its two joint
+    circles; a segment seen end-on (shorter than its radii differ) is the larger circle."""
+    a, b = joints[:, :-1], joints[:, 1:]
+    ra, rb = radii[:, :-1, None], radii[:, 1:, None]
     d = b - a
-    length = np.hypot(d[:, 0], d[:, 1])[:, None]
-    end_on = length[:, 0] <= np.abs(ra - rb)[:, 0] + 1e-6
-    theta = np.arctan2(d[:, 1], d[:, 0])[:, None]
+    length = np.hypot(d[..., 0], d[..., 1])[..., None]
+    end_on = length[..., 0] <= np.abs(ra - rb)[..., 0] + 1e-6
+    theta = np.arctan2(d[..., 1], d[..., 0])[..., None]
     phi = np.arcsin(np.clip((ra - rb) / np.maximum(length, 1e-9), -1.0, 1.0))
     # Tangents lean in toward the smaller end: the front arc on b, the back arc on a.
     lo = theta - np.pi / 2 - phi
     front = lo + _ARC * (np.pi + 2 * phi)
     back = theta + np.pi / 2 + phi + _ARC * (np.pi - 2 * phi)
-    pts = np.concatenate([b[:, None] + rb[..., None] * _unit(front),
-                          a[:, None] + ra[..., None] * _unit(back)], axis=1)
+    pts = np.concatenate([b[..., None, :] + rb[..., None] * _unit(front),
+                          a[..., None, :] + ra[..., None] * _unit(back)], axis=-2)
     if end_on.any():
-        around = np.linspace(0.0, 2 * np.pi, 2 * ARC_POINTS, endpoint=False)
-        big = np.where(ra >= rb, ra, rb)[:, 0]
+        big = np.where(ra >= rb, ra, rb)[..., 0]
         centre = np.where(ra >= rb, a, b)
-        circles = centre[:, None] + big[:, None, None] * _unit(around[None])
+        circles = centre[..., None, :] + big[..., None, None] * _AROUND
         pts[end_on] = circles[end_on]
-    return list(pts)
+    return pts
 
 
 def _unit(angles: np.ndarray) -> np.ndarray:
     return np.stack([np.cos(angles), np.sin(angles)], axis=-1)
 
 
+_AROUND = _unit(np.linspace(0.0, 2 * np.pi, 2 * ARC_POINTS, endpoint=False))
+
+
+def hand_polygons(fingers: np.ndarray, thumb: np.ndarray, finger_widths, thumb_width: float
+                  ) -> np.ndarray:
+    """Every phalanx of the hand in one array (5, 3, 2 * ARC_POINTS, 2) [px]: the four
+    fingers' (``fingers`` (4, 4, 2) MCP, PIP, DIP, tip) then the thumb's metacarpal and two
+    phalanges (``thumb`` (4, 2) CMC, MCP, IP, tip); widths [px] as the hand's."""
+    joints = np.concatenate([np.asarray(fingers, float), np.asarray(thumb, float)[None]])
+    radii = np.vstack([FINGER_RADII * np.asarray(finger_widths, float)[:, None],
+                       THUMB_RADII * thumb_width])
+    return chains(joints, radii)
+
+
 def finger_polygons(joints: np.ndarray, width: float) -> list[np.ndarray]:
     """The three phalanges of one finger: ``joints`` (4, 2) MCP, PIP, DIP, tip [px]."""
-    return chain(np.asarray(joints, float), FINGER_RADII * width)
+    return list(chains(np.asarray(joints, float)[None], (FINGER_RADII * width)[None])[0])
 
 
 def thumb_polygons(joints: np.ndarray, width: float) -> list[np.ndarray]:
     """The thumb's metacarpal and two phalanges: ``joints`` (4, 2) CMC, MCP, IP, tip [px]."""
-    return chain(np.asarray(joints, float), THUMB_RADII * width)
+    return list(chains(np.asarray(joints, float)[None], (THUMB_RADII * width)[None])[0])
 
 
 def finger_webs(fingers: np.ndarray) -> list[np.ndarray]:

@@ -37,10 +37,28 @@ def shade8(alpha: np.ndarray, light_dir: np.ndarray, sigma: float, strength: flo
     The map is smooth, so computing it at a quarter of the resolution loses nothing visible.
     """
     h, w = alpha.shape
-    small = alpha if scale == 1 else cv2.resize(alpha, (max(1, w // scale), max(1, h // scale)),
-                                                interpolation=cv2.INTER_AREA)
+    small = alpha if scale == 1 else downscale(alpha, scale)
     m8 = cv2.convertScaleAbs(shade_map(small, light_dir, sigma / scale, strength), alpha=128.0)
-    return m8 if scale == 1 else cv2.resize(m8, (w, h), interpolation=cv2.INTER_LINEAR)
+    return m8 if scale == 1 else upscale(m8, scale, (h, w))
+
+
+def downscale(image: np.ndarray, scale: int) -> np.ndarray:
+    """``image`` at 1/``scale`` by area, padded to whole cells by its edge: an exact factor is
+    OpenCV's fast path (4x faster than a fractional one), and every cell covers the same
+    ``scale`` x ``scale`` pixels."""
+    h, w = image.shape[:2]
+    ph, pw = -h % scale, -w % scale
+    if ph or pw:
+        image = cv2.copyMakeBorder(image, 0, ph, 0, pw, cv2.BORDER_REPLICATE)
+    return cv2.resize(image, ((w + pw) // scale, (h + ph) // scale),
+                      interpolation=cv2.INTER_AREA)
+
+
+def upscale(small: np.ndarray, scale: int, shape: tuple[int, int]) -> np.ndarray:
+    """A :func:`downscale` map back at full resolution, cropped to ``shape`` (h, w)."""
+    sh, sw = small.shape[:2]
+    big = cv2.resize(small, (sw * scale, sh * scale), interpolation=cv2.INTER_LINEAR)
+    return big[:shape[0], :shape[1]]
 
 
 def shade_inside(alpha: np.ndarray, light_dir: np.ndarray, sigma: float, strength: float,
@@ -76,12 +94,11 @@ def cast_shadow(frame: np.ndarray, alpha: np.ndarray, at: tuple[int, int],
     h, w = min(h, fh - y0), min(w, fw - x0)
     if h <= scale or w <= scale:
         return
-    small = cv2.resize(alpha[:h, :w], (w // scale, h // scale), interpolation=cv2.INTER_AREA)
+    small = downscale(alpha[:h, :w], scale)
     shift = -np.asarray(light_dir, float) * SHADOW_OFFSET * hand_px / scale
     move = np.float32([[1, 0, shift[0]], [0, 1, shift[1]]])
     small = cv2.warpAffine(small, move, (small.shape[1], small.shape[0]))
     small = cv2.GaussianBlur(small, (0, 0), max(SHADOW_SOFTNESS * hand_px / scale, 0.5))
-    keep = cv2.resize(cv2.convertScaleAbs(small, alpha=-SHADOW_DARKNESS, beta=255), (w, h),
-                      interpolation=cv2.INTER_LINEAR)
+    keep = upscale(cv2.convertScaleAbs(small, alpha=-SHADOW_DARKNESS, beta=255), scale, (h, w))
     region = frame[y0:y0 + h, x0:x0 + w]
     region[:] = cv2.multiply(region, cv2.cvtColor(keep, cv2.COLOR_GRAY2RGB), scale=1 / 255)

@@ -63,7 +63,9 @@ def hand_truth(layer: LayerTruth, behind: Callable[[int, int, int, int], np.ndar
     if visible == 0:
         return HandTruth((float("nan"),) * 2, (0, 0, 0, 0), 0.0, False, (X0, Y0),
                          np.zeros((0, 0), bool))
-    m = cv2.moments(crop8, binaryImage=True)
+    # On a 0/255 image the grey-level moments are 255 times the binary ones, exactly (whole
+    # numbers well inside a double), so their ratio is the same centroid, 2.5x faster.
+    m = cv2.moments(crop8)
     cx, cy = m["m10"] / m["m00"] + X0, m["m01"] / m["m00"] + Y0
     bx, by, bw, bh = cv2.boundingRect(crop8)
     crop = crop8 > 0
