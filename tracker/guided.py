@@ -69,6 +69,7 @@ class Guided(Tracker):
         self.gray = cv2.cvtColor(frame, cv2.COLOR_RGB2GRAY)
         self.frames = self.frames_lost = 0
         self._found(frame, np.array([x + w / 2, y + h / 2]))
+        self.skin0 = max(self._skin_share(frame, self.out), 1e-6)
         return self._result(False)
 
     def _found(self, frame: np.ndarray, centre: np.ndarray) -> None:
@@ -79,7 +80,7 @@ class Guided(Tracker):
         self.pvel = np.zeros_like(self.pos)
         self.points = self._seed(frame, self.out)
         self.groups = np.zeros(len(self.points), np.int8)
-        self.lost = False
+        self.lost = self.exited = False
 
     def _seed(self, frame: np.ndarray, centre: np.ndarray) -> np.ndarray:
         """n features around ``centre``: the box's corners on skin, best first, then random
@@ -103,6 +104,10 @@ class Guided(Tracker):
         if self.lost:
             return self._redetect(frame, prev)
         predicted = self.out + self.vel
+        if not self.exited and self._leaving(frame, predicted):
+            self.exited, self.entering = True, None
+        if self.exited and self._reenter(frame, prev):
+            return self._result(False)
         L, origin = self._map(frame, prev, predicted)
         integral = cv2.integral(L, sdepth=cv2.CV_64F)
         pf_centre = self._particles(L, origin)
@@ -140,10 +145,12 @@ class Guided(Tracker):
             return self._result(True)
         self.points = self._maintain(frame, pts, strays, out)
         self.groups = np.minimum(groups, np.iinfo(np.int8).max).astype(np.int8)
-        if np.hypot(*(pf_centre - out)) < self.span / 2:  # flock and particles agree
-            self._learn(frame, on_hand, out)
+        # Out of the frame, the flock holds what lies at the edge: never learnt from, and the
+        # frame is lost until the hand is seen coming back (:meth:`_reenter`).
+        if not self.exited and np.hypot(*(pf_centre - out)) < self.span / 2:
+            self._learn(frame, on_hand, out)  # flock and particles agree
         self._moved_to(out)
-        return self._result(False)
+        return self._result(self.exited)
 
     def _map(self, frame: np.ndarray, prev: np.ndarray, predicted: np.ndarray
              ) -> tuple[np.ndarray, np.ndarray]:
@@ -162,14 +169,15 @@ class Guided(Tracker):
         x1, y1 = np.clip(np.ceil(hi), (x0 + s, y0 + s), (W, H)).astype(int)
         return self._likelihood(frame, prev, (x0, y0, x1, y1)), np.array([x0, y0], np.float64)
 
-    def _likelihood(self, frame: np.ndarray, prev: np.ndarray, region) -> np.ndarray:
+    def _likelihood(self, frame: np.ndarray, prev: np.ndarray, region,
+                    floor: float | None = None) -> np.ndarray:
         x0, y0, x1, y1 = region
         s = self.p.map_scale
         rgb, gray, before = (likelihood.every(im[y0:y1, x0:x1], s)
                              for im in (frame, self.gray, prev))
         skin = self.model.backproject(rgb).astype(np.float32) / 255.0
         return likelihood.skin_motion(skin, gray, before, self.p.motion_threshold,
-                                      self.p.motion_floor)
+                                      self.p.motion_floor if floor is None else floor)
 
     def _to_map(self, xy: np.ndarray, origin: np.ndarray) -> np.ndarray:
         return (np.asarray(xy, np.float64).reshape(-1, 2) - origin) / self.p.map_scale
@@ -264,18 +272,76 @@ class Guided(Tracker):
             region, gate = (*lo, *hi), 2 * self.span
         else:
             region, gate = (0, 0, W, H), float(max(W, H))
-        L = self._likelihood(frame, prev, region)
+        centre = self._search(frame, prev, region, gate, self.p.motion_floor, edge=False)
+        if centre is None:
+            return self._result(True)
+        self._found(frame, centre)
+        return self._result(False)
+
+    def _leaving(self, frame: np.ndarray, predicted: np.ndarray) -> bool:
+        """The hand is going out of the frame: its centre predicted past the edge (a fast
+        exit), or its window cut by the edge holding less than ``exit_share`` of the skin it
+        held at the start (a slow one: the flock follows the visible part, which slows)."""
+        H, W = frame.shape[:2]
+        if likelihood.leaving(predicted, (H, W)):
+            return True
+        x, y, w, h = box_around(predicted, *self.size)
+        if x > 0 and y > 0 and x + w < W and y + h < H:
+            return False
+        return self._skin_share(frame, predicted) < self.p.exit_share * self.skin0
+
+    def _skin_share(self, frame: np.ndarray, centre: np.ndarray) -> float:
+        """Mean skin likelihood in [0, 1] over the hand-sized window at ``centre``, every
+        map_scale-th pixel; the part outside the frame counts as no skin."""
+        H, W = frame.shape[:2]
+        x, y, w, h = box_around(centre, *self.size)
+        x0, y0 = int(np.clip(x, 0, W)), int(np.clip(y, 0, H))
+        x1, y1 = int(np.clip(x + w, 0, W)), int(np.clip(y + h, 0, H))
+        if x1 <= x0 or y1 <= y0:
+            return 0.0
+        skin = self.model.backproject(likelihood.every(frame[y0:y1, x0:x1], self.p.map_scale))
+        return float(skin.mean()) / 255.0 * (x1 - x0) * (y1 - y0) / max(w * h, 1e-9)
+
+    def _reenter(self, frame: np.ndarray, prev: np.ndarray) -> bool:
+        """After the hand left the frame: a *moving* skin blob of its size, cut by the frame's
+        edge and coming in: followed frame to frame, it got ``enter_factor`` x (w + h) / 2
+        further from the edge than it was. Still skin at the exit (a chair) is not moving; a
+        swaying face is not cut by the edge; an arm settling after the hand went down moves
+        along or out of the edge, a few px in at most."""
+        H, W = frame.shape[:2]
+        centre = self._search(frame, prev, (0, 0, W, H), float(max(W, H)), 0.0, edge=True)
+        if centre is None:
+            self.entering = None
+            return False
+        depth = float(likelihood.inset(centre, (H, W))[0])
+        last = self.entering
+        if last is None or np.hypot(*(centre - last[0])) > self.span:
+            self.entering = (centre, depth)  # a new blob to follow
+            return False
+        self.entering = (centre, min(depth, last[1]))
+        if depth - self.entering[1] < self.p.enter_factor * self.span:
+            return False
+        self._found(frame, centre)
+        return True
+
+    def _search(self, frame: np.ndarray, prev: np.ndarray, region, gate: float, floor: float,
+                edge: bool) -> np.ndarray | None:
+        """The likeliest hand-sized blob of L (still skin weighing ``floor``) in ``region``
+        (x0, y0, x1, y1), nearest the last position within about ``gate``, if likely enough;
+        with ``edge``, only blobs cut by the region's border."""
+        L = self._likelihood(frame, prev, region, floor)
         s = self.p.map_scale
-        centres, areas, means = likelihood.blobs(L, self.p.blob_threshold)
-        if len(centres):
-            centres = centres * s + (region[0], region[1])
-            area = float(np.prod(self.size)) * np.pi / 4 / s**2  # the box's inscribed ellipse
-            scores = likelihood.blob_scores(centres, areas, means, self.out, area, gate)
-            best = int(np.argmax(scores))
-            if scores[best] >= self.p.found_above:
-                self._found(frame, centres[best])
-                return self._result(False)
-        return self._result(True)
+        centres, areas, means, boxes = likelihood.blobs(L, self.p.blob_threshold)
+        if edge:
+            keep = likelihood.on_edge(boxes, L.shape)
+            centres, areas, means = centres[keep], areas[keep], means[keep]
+        if not len(centres):
+            return None
+        centres = centres * s + (region[0], region[1])
+        area = float(np.prod(self.size)) * np.pi / 4 / s**2  # the box's inscribed ellipse
+        scores = likelihood.blob_scores(centres, areas, means, self.out, area, gate)
+        best = int(np.argmax(scores))
+        return centres[best] if scores[best] >= self.p.found_above else None
 
     def _result(self, lost: bool) -> TrackResult:
         c = self.out

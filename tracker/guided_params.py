@@ -59,6 +59,14 @@ class GuidedParams:
                               "fingers, the palm's edge) toward the skin's centroid; one step "
                               "(table1: precision at 20 px 0.45 -> 0.62; three pull it onto "
                               "a bare forearm)")
+    enter_factor: float = rng_field(0.0, 10.0, 0.2, "after the hand left the frame, a moving "
+                                    "skin blob at the edge is it coming back once it is this "
+                                    "x (w + h) / 2 further in than it was (webcam_seated: the "
+                                    "hand came 22 px in between two frames, 0.25 x; the arm "
+                                    "settling at the edge 5 px, 0.06 x)")
+    exit_share: float = rng_field(0.0, 1.0, 0.25, "a window cut by the frame's edge with less "
+                                  "than this share of the start's skin: the hand is going out "
+                                  "(a fist in an open hand's box, half out, still holds more)")
     learn_every: int = rng_field(1, 10000, 5, "[frames] colour update interval")
     learn_rate: float = rng_field(0.0, 1.0, 0.1, "weight of the new colour model in a blend")
     seed: int = rng_field(0, 2**32 - 1, 0, "seed of the particles and re-seeding")

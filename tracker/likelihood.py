@@ -36,16 +36,27 @@ def window_means(integral: np.ndarray, centres: np.ndarray, size: np.ndarray) ->
                      where=area > 0)
 
 
-def blobs(L: np.ndarray, threshold: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Connected regions where L > ``threshold``: (k, 2) centroids, (k,) areas [map px] and
-    (k,) mean L of each region (8-connectivity, OpenCV's labelling)."""
+def blobs(L: np.ndarray, threshold: float
+          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Connected regions where L > ``threshold``: (k, 2) centroids, (k,) areas [map px],
+    (k,) mean L and (k, 4) bounding boxes (x, y, w, h) of each region (8-connectivity,
+    OpenCV's labelling)."""
     mask = (L > threshold).astype(np.uint8)
     n, labels, stats, centroids = cv2.connectedComponentsWithStats(mask, connectivity=8)
     if n <= 1:
-        return np.zeros((0, 2)), np.zeros(0), np.zeros(0)
+        return np.zeros((0, 2)), np.zeros(0), np.zeros(0), np.zeros((0, 4), np.int64)
     sums = np.bincount(labels.ravel(), weights=L.ravel(), minlength=n)[1:]
     areas = stats[1:, cv2.CC_STAT_AREA].astype(np.float64)
-    return centroids[1:].astype(np.float64), areas, sums / areas
+    boxes = stats[1:, :4].astype(np.int64)
+    return centroids[1:].astype(np.float64), areas, sums / areas, boxes
+
+
+def on_edge(boxes: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    """(k,) bool: the (k, 4) boxes (x, y, w, h) that touch the border of a map of ``shape``
+    (h, w). A hand coming back into the frame is cut by its edge; a face is not."""
+    b = np.asarray(boxes).reshape(-1, 4)
+    h, w = shape
+    return (b[:, 0] <= 0) | (b[:, 1] <= 0) | (b[:, 0] + b[:, 2] >= w) | (b[:, 1] + b[:, 3] >= h)
 
 
 def blob_scores(centres: np.ndarray, areas: np.ndarray, means: np.ndarray, near: np.ndarray,
@@ -122,3 +133,21 @@ def every(image: np.ndarray, s: int) -> np.ndarray:
         return np.ascontiguousarray(image)
     h, w = (image.shape[0] // s) * s, (image.shape[1] // s) * s
     return cv2.resize(image[:h, :w], (w // s, h // s), interpolation=cv2.INTER_NEAREST)
+
+
+def inset(points: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    """(k,) distance [px] of (k, 2) ``points`` from the nearest border of a map of ``shape``
+    (h, w): a blob coming into the frame moves away from it."""
+    p = np.asarray(points, float).reshape(-1, 2)
+    h, w = shape
+    return np.minimum(np.minimum(p[:, 0], w - p[:, 0]), np.minimum(p[:, 1], h - p[:, 1]))
+
+
+def leaving(predicted: np.ndarray, shape: tuple[int, int]) -> bool:
+    """Whether the hand is predicted (centre at ``predicted`` (x, y), px) to be outside a frame
+    of ``shape`` (h, w): more than half of it beyond the edge, so what the flock holds at the
+    edge next is at best its rim, more likely something beside the exit (an orange chair
+    there held the guided flock for 45 frames on a real seated clip)."""
+    x, y = np.asarray(predicted, float)
+    h, w = shape
+    return not (0.0 <= x < w and 0.0 <= y < h)

@@ -43,14 +43,37 @@ def test_guided_is_the_default_tracker_and_first_in_the_bench():
 def test_lost_is_per_frame_and_the_hand_is_found_again_where_it_comes_back(synthetic):
     out_left = [(200 - 10 * k, 300) for k in range(30)]       # leaves by the left edge
     away = [(-200, 300)] * 20                                  # out of view
-    back = [(500 - 4 * k, 200) for k in range(40)]             # enters elsewhere, moving
+    back = [(700 - 5 * k, 200) for k in range(50)]             # comes in by the right edge
     results = _run(synthetic, out_left + away + back)
     lost = [r.lost for r, _, _ in results]
     assert not any(lost[:10])                          # not lost while fully in view
     assert all(lost[32:48])                             # lost while the hand is away
+    half_in = 49 + 12                                   # its centre crosses the edge
     found = next(k for k in range(49, len(results)) if not lost[k])
-    assert found <= 49 + 5                              # found within a few frames of its return
+    assert half_in - 4 <= found <= half_in + 6          # found as it comes in
     assert all(_on_hand(r, m) and not r.lost for r, _, m in results[found + 1:])
+
+
+def test_a_hand_that_leaves_past_a_skin_coloured_chair_is_not_tracked_on_the_chair(synthetic):
+    # webcam_seated: the hand goes down out of the frame beside an orange chair at the bottom
+    # edge, stays away, comes back up. The still chair is never taken for the hand.
+    chair = (170, 380, 240, 480)  # beside the exit, as on webcam_seated
+    down = [(300, 240 + 15 * k) for k in range(20)]            # out by the bottom edge
+    away = [(300, 700)] * 40
+    up = [(330, 620 - 12 * k) for k in range(30)]              # back up, beside the chair
+    t = tracker.make("guided")
+    lost, on = [], []
+    for k, c in enumerate(down + away + up):
+        frame, mask = synthetic.frame(*c, distractor=chair)
+        if k == 0:
+            t.init(frame, synthetic.box(mask))
+            continue
+        r = t.update(frame)
+        lost.append(r.lost)
+        on.append(mask.any() and _on_hand(r, mask))
+    assert all(lost[25:59])                              # away: lost, not "on the chair"
+    back = 59 + 20                                       # the hand is wholly in view again
+    assert all(on[back:]) and not any(lost[back:])
 
 
 def test_a_group_caught_on_a_still_face_does_not_drag_the_output(synthetic):

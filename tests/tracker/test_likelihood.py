@@ -36,10 +36,23 @@ def test_blobs_are_found_with_their_centre_area_and_mean():
     L = np.zeros((60, 80), np.float32)
     L[10:20, 10:30] = 0.8   # 200 px
     L[40:50, 60:65] = 0.4   # 50 px
-    centres, areas, means = likelihood.blobs(L, 0.3)
+    centres, areas, means, boxes = likelihood.blobs(L, 0.3)
     order = np.argsort(-areas)
     assert areas[order].tolist() == [200, 50]
     assert np.allclose(centres[order[0]], (19.5, 14.5)) and np.allclose(means[order], [0.8, 0.4])
+    assert boxes[order].tolist() == [[10, 10, 20, 10], [60, 40, 5, 10]]
+
+
+def test_only_blobs_cut_by_the_border_are_on_the_edge():
+    boxes = np.array([[0, 10, 5, 5], [10, 10, 5, 5], [70, 10, 10, 5], [30, 50, 5, 10],
+                      [30, 0, 3, 3]])
+    assert likelihood.on_edge(boxes, (60, 80)).tolist() == [True, False, True, True, True]
+
+
+def test_a_hand_predicted_past_any_edge_is_leaving():
+    assert not likelihood.leaving((320, 240), (480, 640))
+    assert all(likelihood.leaving(p, (480, 640)) for p in
+               ((-1, 240), (640, 240), (320, -0.5), (320, 481)))
 
 
 def test_blob_scores_prefer_a_hand_sized_blob_near_the_last_position():
