@@ -110,7 +110,7 @@ class Guided(Tracker):
             return self._result(False)
         L, origin = self._map(frame, prev, predicted)
         integral = cv2.integral(L, sdepth=cv2.CV_64F)
-        pf_centre = self._particles(L, origin)
+        pf_centre = self._particles(L, origin, integral)
         pts, ok = self._klt(prev, predicted)
         fl = self._flock_estimate(pts, ok, integral, origin, predicted)
         # Both candidates judged alike: the mean L of a box-sized window at each.
@@ -182,7 +182,7 @@ class Guided(Tracker):
     def _to_map(self, xy: np.ndarray, origin: np.ndarray) -> np.ndarray:
         return (np.asarray(xy, np.float64).reshape(-1, 2) - origin) / self.p.map_scale
 
-    def _particles(self, L: np.ndarray, origin: np.ndarray) -> np.ndarray:
+    def _particles(self, L: np.ndarray, origin: np.ndarray, integral: np.ndarray) -> np.ndarray:
         """One MSEPF step on the map: drift, mean shift, weights, resampling. Returns the
         weighted mean [frame px]."""
         p, s = self.p, self.p.map_scale
@@ -192,7 +192,7 @@ class Guided(Tracker):
                                               self.rng)
         window = np.tile(self.size / s, (len(self.pos), 1))
         local, rho = likelihood.mean_shift(L, self._to_map(self.pos, origin), window,
-                                           p.mean_shift_iterations)
+                                           p.mean_shift_iterations, integral)
         self.pos = local * s + origin
         self.pvel = self.pos - before
         w = particles.weights(rho, p.likelihood_sharpness)

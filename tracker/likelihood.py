@@ -88,16 +88,18 @@ def window_sums(integral: np.ndarray, x0: np.ndarray, y0: np.ndarray, x1: np.nda
     return integral[y1, x1] - integral[y0, x1] - integral[y1, x0] + integral[y0, x0]
 
 
-def mean_shift(L: np.ndarray, centres: np.ndarray, size: np.ndarray, iterations: int
-               ) -> tuple[np.ndarray, np.ndarray]:
+def mean_shift(L: np.ndarray, centres: np.ndarray, size: np.ndarray, iterations: int,
+               integral: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Move (P, 2) window centres toward the centroid of L in (P, 2) windows; O(1) per step.
 
-    Returns the new centres and each window's mean of L after the last step.
+    Returns the new centres and each window's mean of L after the last step. ``integral``:
+    L's own ``cv2.integral`` (float64), if the caller has it already.
     """
     h, w = L.shape
     xx = np.arange(w, dtype=np.float32)[None, :]
     yy = np.arange(h, dtype=np.float32)[:, None]
-    s, sx, sy = (cv2.integral(img, sdepth=cv2.CV_64F) for img in (L, L * xx, L * yy))
+    s = cv2.integral(L, sdepth=cv2.CV_64F) if integral is None else integral
+    sx, sy = (cv2.integral(img, sdepth=cv2.CV_64F) for img in (L * xx, L * yy))
     c = centres.astype(np.float64).copy()
     half = size / 2.0
     for _ in range(iterations):

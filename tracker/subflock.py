@@ -20,19 +20,19 @@ def clusters(D: np.ndarray, link: float) -> np.ndarray:
     """(N,) int labels 0..k-1 of the single-linkage clusters of ``D`` at ``link`` [px].
 
     Labels are numbered by decreasing size (ties: by first member), so 0 is the largest group.
-    Label propagation over the adjacency: every feature takes the smallest label among its
-    neighbours until nothing changes (at most N rounds, each one vectorised over all pairs).
+    The adjacency's transitive closure by repeated squaring (log2 N matrix products at most):
+    each feature's group is then named by its first member.
     """
     n = D.shape[0]
     if n == 0:
         return np.zeros(0, np.intp)
-    adjacent = D <= link
-    labels = np.arange(n)
+    reach = (D <= link).astype(np.float32)
     while True:
-        new = np.where(adjacent, labels[None, :], n).min(axis=1)
-        if np.array_equal(new, labels):
+        wider = (reach @ reach > 0).astype(np.float32)
+        if np.array_equal(wider, reach):
             break
-        labels = new
+        reach = wider
+    labels = np.argmax(reach > 0, axis=1)
     roots, inverse, counts = np.unique(labels, return_inverse=True, return_counts=True)
     order = np.lexsort((roots, -counts))  # largest first, then by first member
     rank = np.empty(len(roots), np.intp)
