@@ -75,11 +75,9 @@ def window_corners(centres: np.ndarray, half: np.ndarray, w: int, h: int
                    ) -> tuple[np.ndarray, ...]:
     """(x0, y0, x1, y1) int arrays of the windows (P, 2) ``centres`` +/- (P, 2) ``half``,
     rounded and clipped to a w x h map."""
-    x0 = np.clip(np.round(centres[:, 0] - half[:, 0]), 0, w).astype(np.intp)
-    x1 = np.clip(np.round(centres[:, 0] + half[:, 0]), 0, w).astype(np.intp)
-    y0 = np.clip(np.round(centres[:, 1] - half[:, 1]), 0, h).astype(np.intp)
-    y1 = np.clip(np.round(centres[:, 1] + half[:, 1]), 0, h).astype(np.intp)
-    return x0, y0, x1, y1
+    lo = np.clip(np.round(centres - half), 0, (w, h)).astype(np.intp)
+    hi = np.clip(np.round(centres + half), 0, (w, h)).astype(np.intp)
+    return lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1]
 
 
 def window_sums(integral: np.ndarray, x0: np.ndarray, y0: np.ndarray, x1: np.ndarray,
@@ -143,6 +141,23 @@ def inset(points: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
     p = np.asarray(points, float).reshape(-1, 2)
     h, w = shape
     return np.minimum(np.minimum(p[:, 0], w - p[:, 0]), np.minimum(p[:, 1], h - p[:, 1]))
+
+
+def edge_window(centre: np.ndarray, size: np.ndarray, shape: tuple[int, int]
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """The window of ``size`` (w, h) around ``centre`` (x, y) [px], where it reaches past the
+    border of a frame of ``shape`` (h, w) replaced along that axis by its half against the
+    border: a hand cut by the frame's edge hugs it, while the rest of a window centred on the
+    visible skin holds the wrist. Returns the new window's centre and size."""
+    c, half = np.asarray(centre, float).copy(), np.asarray(size, float) / 2
+    out = 2 * half
+    H, W = shape
+    for axis, limit in ((0, W), (1, H)):
+        if c[axis] - half[axis] < 0:
+            c[axis], out[axis] = half[axis] / 2, half[axis]
+        elif c[axis] + half[axis] > limit:
+            c[axis], out[axis] = limit - half[axis] / 2, half[axis]
+    return c, out
 
 
 def leaving(predicted: np.ndarray, shape: tuple[int, int]) -> bool:

@@ -41,9 +41,18 @@ def clusters(D: np.ndarray, link: float) -> np.ndarray:
 
 
 def group_centres(points: np.ndarray, labels: np.ndarray) -> np.ndarray:
-    """(k, 2) coordinate-wise median of each group (robust to its own stragglers)."""
-    k = int(labels.max()) + 1 if len(labels) else 0
-    return np.array([np.median(points[labels == g], axis=0) for g in range(k)]).reshape(-1, 2)
+    """(k, 2) coordinate-wise median of each group (robust to its own stragglers), all groups
+    at once: each coordinate sorted within its group, the middle one (or two) read off."""
+    if not len(labels):
+        return np.zeros((0, 2))
+    counts = np.bincount(labels)
+    start = np.r_[0, np.cumsum(counts)[:-1]]
+    lo, hi = start + (counts - 1) // 2, start + counts // 2
+    out = np.empty((len(counts), 2))
+    for axis in (0, 1):
+        v = np.asarray(points, np.float64)[np.lexsort((points[:, axis], labels)), axis]
+        out[:, axis] = (v[lo] + v[hi]) / 2
+    return out
 
 
 def group_scores(sizes: np.ndarray, likelihood: np.ndarray, centres: np.ndarray,

@@ -154,6 +154,8 @@ def draw_hand(cv: Canvases, pose: HandPose, px: dict, colours: dict, hand_px: fl
         cv.rim([polys[2][f, p] for p in range(3) if pose.finger_flexion[f, p] > OVER_FLEXION],
                rim)
         cv.crease(list(creases[f]), thin)
+        if order[0] == 2:  # curled: the tip is folded under, its nail shows at the fold
+            _folded_nail(cv, joints, widths[f], c["nail"], rim)
     for web in shape.finger_webs(px["fingers"]):
         cv.fill(web, c["palm"], PALM_PART, convex=False)
     cv.fill(shape.thumb_web(px["thumb"], px["palm"][INDEX_CORNER]), c["palm"], PALM_PART,
@@ -184,6 +186,24 @@ def _joint_creases(chains: np.ndarray, widths: np.ndarray) -> np.ndarray:
 
 def _nail(rgb: np.ndarray, centre: np.ndarray, radius: float, colour) -> None:
     cv2.circle(rgb, tuple(fix(centre)), int(radius * 16), colour, -1, cv2.LINE_AA, SHIFT)
+
+
+def _folded_nail(cv: Canvases, joints: np.ndarray, width: float, colour, rim: int) -> None:
+    """A curled finger's nail: its distal phalanx folds back into the palm, so the nail faces
+    the camera just above the middle phalanx's lower end (a fist seen palm-on shows a row of
+    them), outlined by the fold's shadow."""
+    down = joints[2] - joints[1]
+    norm = float(np.hypot(*down))
+    if norm < 1e-6:
+        return
+    u = down / norm
+    centre = joints[2] - 0.12 * width * u
+    angle = math.degrees(math.atan2(u[1], u[0]))
+    axes = (0.2 * width, 0.27 * width)  # semi-axes along, across: a nail is 0.6 of its tip wide
+    for canvas, at, value in ((cv.rgb, cv.corigin, colour), (cv.detail, cv.dorigin, RIM_SHADE)):
+        thick = -1 if canvas is cv.rgb else max(1, rim)
+        cv2.ellipse(canvas, tuple(fix(centre - at)), tuple(int(a * 16) for a in axes), angle,
+                    0, 360, value, thick, cv2.LINE_AA, SHIFT)
 
 
 def _thumb_nail(rgb: np.ndarray, thumb: np.ndarray, width: float, colour) -> None:

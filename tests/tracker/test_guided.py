@@ -118,3 +118,4 @@ def test_a_second_hand_passing_does_not_take_the_track(synthetic):
     results = _run(synthetic, tracked, other=passing)
     assert all(_on_hand(r, m) for r, _, m in results)
 
+

@@ -125,3 +125,13 @@ def test_the_window_centroid_moves_onto_the_skin():
     assert out == pytest.approx([40.0, 30.0])
     empty = np.zeros((60, 60), np.float32)
     assert window_centroid(empty, np.array([10.0, 12.0]), np.array([8.0, 8.0])).tolist() == [10, 12]
+
+
+def test_a_window_cut_by_the_frame_is_moved_to_its_half_against_the_edge():
+    shape = (480, 640)
+    centre, size = likelihood.edge_window((300, 240), (100, 120), shape)  # inside: unchanged
+    assert centre.tolist() == [300, 240] and size.tolist() == [100, 120]
+    centre, size = likelihood.edge_window((300, 40), (100, 120), shape)   # cut at the top
+    assert centre.tolist() == [300, 30] and size.tolist() == [100, 60]
+    centre, size = likelihood.edge_window((620, 460), (100, 120), shape)  # bottom-right corner
+    assert centre.tolist() == [615, 450] and size.tolist() == [50, 60]
