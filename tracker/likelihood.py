@@ -75,8 +75,11 @@ def window_corners(centres: np.ndarray, half: np.ndarray, w: int, h: int
                    ) -> tuple[np.ndarray, ...]:
     """(x0, y0, x1, y1) int arrays of the windows (P, 2) ``centres`` +/- (P, 2) ``half``,
     rounded and clipped to a w x h map."""
-    lo = np.clip(np.round(centres - half), 0, (w, h)).astype(np.intp)
-    hi = np.clip(np.round(centres + half), 0, (w, h)).astype(np.intp)
+    # rint is round's own kernel, minimum/maximum are clip's: without clip's Python layer,
+    # which costs more than the arithmetic on a few hundred windows.
+    limit = np.array([w, h], np.float64)
+    lo = np.minimum(np.maximum(np.rint(centres - half), 0.0), limit).astype(np.intp)
+    hi = np.minimum(np.maximum(np.rint(centres + half), 0.0), limit).astype(np.intp)
     return lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1]
 
 
