@@ -149,7 +149,9 @@ class Guided(Recovery, Tracker):
             strays = np.ones(len(pts), bool)
             groups, on_hand = np.zeros(len(pts), np.intp), pts[:0]
         if best < self.p.lost_below:
-            self.lost = True
+            # Out of the frame the hand comes back only through its edge (:meth:`_reenter`):
+            # re-detection, which takes still skin, would take what lies at the exit.
+            self.lost = not self.exited
             self.frames_lost = 0
             return self._result(True)
         self.points = self._maintain(frame, pts, strays, out)

@@ -50,7 +50,9 @@ def test_lost_is_per_frame_and_the_hand_is_found_again_where_it_comes_back(synth
     assert all(lost[32:48])                             # lost while the hand is away
     half_in = 49 + 12                                   # its centre crosses the edge
     found = next(k for k in range(49, len(results)) if not lost[k])
-    assert half_in - 4 <= found <= half_in + 6          # found as it comes in
+    # found as it comes in: once its blob, cut by the edge, is a fifth of a hand further in
+    # than when first seen (5 px a frame: about 0.3 s after its centre crossed the edge)
+    assert half_in - 4 <= found <= half_in + 10
     assert all(_on_hand(r, m) and not r.lost for r, _, m in results[found + 1:])
 
 
@@ -119,3 +121,19 @@ def test_a_second_hand_passing_does_not_take_the_track(synthetic):
     assert all(_on_hand(r, m) for r, _, m in results)
 
 
+
+
+def test_after_the_hand_left_the_frame_still_skin_nearby_is_not_found_as_it(synthetic):
+    # Re-detection takes still skin; out of the frame only a hand coming in through the edge
+    # ends the loss. A skin-coloured patch two hand widths from the exit stays a patch.
+    patch = (420, 300, 500, 380)
+    path = [(300, 240 + 15 * k) for k in range(20)] + [(300, 700)] * 40
+    t = tracker.make("guided")
+    lost = []
+    for k, c in enumerate(path):
+        frame, mask = synthetic.frame(*c, distractor=patch)
+        if k == 0:
+            t.init(frame, synthetic.box(mask))
+            continue
+        lost.append(t.update(frame).lost)
+    assert all(lost[25:])
