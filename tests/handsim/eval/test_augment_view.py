@@ -36,15 +36,18 @@ def test_the_augmented_view_shows_the_hand_and_its_verdict_in_a_browser(tmp_path
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         assert run.stdout.readline().startswith(f"live view: http://127.0.0.1:{port}")
-        time.sleep(1.5)  # calibration, then frames at the clip's own pace
         shot = tmp_path / "view.png"
-        subprocess.run([BROWSER, "--headless", "--no-sandbox", "--disable-gpu",
-                        "--hide-scrollbars", "--window-size=700,600", "--timeout=3000",
-                        f"--screenshot={shot}", f"http://127.0.0.1:{port}/"],
-                       capture_output=True, timeout=60)
-        img = cv2.imread(str(shot))
-        assert img is not None
-        frame = img[60:540, 30:670]  # the stream, under the page's heading
+        for _ in range(8):  # calibration first, then frames at the clip's own pace: on a busy
+            time.sleep(1.5)  # machine the first frame can take several seconds to arrive
+            subprocess.run([BROWSER, "--headless", "--no-sandbox", "--disable-gpu",
+                            "--hide-scrollbars", "--window-size=700,600", "--timeout=3000",
+                            f"--screenshot={shot}", f"http://127.0.0.1:{port}/"],
+                           capture_output=True, timeout=60)
+            img = cv2.imread(str(shot))
+            assert img is not None
+            frame = img[60:540, 30:670]  # the stream, under the page's heading
+            if np.mean(np.abs(frame.astype(int) - 0x22).sum(axis=2) > 30) > 0.9:
+                break
         assert np.mean(np.abs(frame.astype(int) - 0x22).sum(axis=2) > 30) > 0.9
         green = (frame[..., 1] > 200) & (frame[..., 0] < 80) & (frame[..., 2] < 80)
         assert np.count_nonzero(green) > 100  # the truth outline and the "ON the hand" verdict
