@@ -199,11 +199,12 @@ def _folded_nail(cv: Canvases, joints: np.ndarray, width: float, colour, rim: in
     u = down / norm
     centre = joints[2] - 0.12 * width * u
     angle = math.degrees(math.atan2(u[1], u[0]))
-    axes = (0.2 * width, 0.27 * width)  # semi-axes along, across: a nail is 0.6 of its tip wide
-    for canvas, at, value in ((cv.rgb, cv.corigin, colour), (cv.detail, cv.dorigin, RIM_SHADE)):
-        thick = -1 if canvas is cv.rgb else max(1, rim)
-        cv2.ellipse(canvas, tuple(fix(centre - at)), tuple(int(a * 16) for a in axes), angle,
-                    0, 360, value, thick, cv2.LINE_AA, SHIFT)
+    # Semi-axes along and across the finger: a nail is 0.6 of its tip wide.
+    axes = (int(0.2 * width * 16), int(0.27 * width * 16))
+    cv2.ellipse(cv.rgb, tuple(fix(centre - cv.corigin)), axes, angle, 0, 360, colour, -1,
+                cv2.LINE_AA, SHIFT)
+    cv2.ellipse(cv.detail, tuple(fix(centre - cv.dorigin)), axes, angle, 0, 360, RIM_SHADE,
+                max(1, rim), cv2.LINE_AA, SHIFT)
 
 
 def _thumb_nail(rgb: np.ndarray, thumb: np.ndarray, width: float, colour) -> None:

@@ -70,16 +70,6 @@ def hand_polygons(fingers: np.ndarray, thumb: np.ndarray, finger_widths, thumb_w
     return chains(joints, radii)
 
 
-def finger_polygons(joints: np.ndarray, width: float) -> list[np.ndarray]:
-    """The three phalanges of one finger: ``joints`` (4, 2) MCP, PIP, DIP, tip [px]."""
-    return list(chains(np.asarray(joints, float)[None], (FINGER_RADII * width)[None])[0])
-
-
-def thumb_polygons(joints: np.ndarray, width: float) -> list[np.ndarray]:
-    """The thumb's metacarpal and two phalanges: ``joints`` (4, 2) CMC, MCP, IP, tip [px]."""
-    return list(chains(np.asarray(joints, float)[None], (THUMB_RADII * width)[None])[0])
-
-
 def finger_webs(fingers: np.ndarray) -> list[np.ndarray]:
     """Quads of skin between neighbouring fingers' bases: ``fingers`` (4, 4, 2) [px]."""
     up = fingers[:, 0] + WEB_REACH * (fingers[:, 1] - fingers[:, 0])
