@@ -114,8 +114,9 @@ class Guided(Recovery, Tracker):
         if self.exited and self._reenter(frame, prev):
             return self._result(False)
         L, origin = self._map(frame, prev, predicted)
-        integral = cv2.integral(L, sdepth=cv2.CV_64F)
-        pf_centre = self._particles(L, origin, integral)
+        integrals = likelihood.moment_integrals(L)
+        integral = integrals[..., 0]
+        pf_centre = self._particles(L, origin, integrals)
         pts, ok = self._klt(prev, predicted)
         fl = self._flock_estimate(pts, ok, integral, origin, predicted)
         # Both candidates judged alike: the mean L of a box-sized window at each.
@@ -193,7 +194,8 @@ class Guided(Recovery, Tracker):
     def _to_map(self, xy: np.ndarray, origin: np.ndarray) -> np.ndarray:
         return (np.asarray(xy, np.float64).reshape(-1, 2) - origin) / self.p.map_scale
 
-    def _particles(self, L: np.ndarray, origin: np.ndarray, integral: np.ndarray) -> np.ndarray:
+    def _particles(self, L: np.ndarray, origin: np.ndarray, integrals: np.ndarray
+                   ) -> np.ndarray:
         """One MSEPF step on the map: drift, mean shift, weights, resampling. Returns the
         weighted mean [frame px]."""
         p, s = self.p, self.p.map_scale
@@ -203,7 +205,7 @@ class Guided(Recovery, Tracker):
                                               self.rng)
         window = np.tile(self.size / s, (len(self.pos), 1))
         local, rho = likelihood.mean_shift(L, self._to_map(self.pos, origin), window,
-                                           p.mean_shift_iterations, integral)
+                                           p.mean_shift_iterations, integrals)
         self.pos = local * s + origin
         self.pvel = self.pos - before
         w = particles.weights(rho, p.likelihood_sharpness)

@@ -89,29 +89,34 @@ def window_sums(integral: np.ndarray, x0: np.ndarray, y0: np.ndarray, x1: np.nda
     return integral[y1, x1] - integral[y0, x1] - integral[y1, x0] + integral[y0, x0]
 
 
-def mean_shift(L: np.ndarray, centres: np.ndarray, size: np.ndarray, iterations: int,
-               integral: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Move (P, 2) window centres toward the centroid of L in (P, 2) windows; O(1) per step.
-
-    Returns the new centres and each window's mean of L after the last step. ``integral``:
-    L's own ``cv2.integral`` (float64), if the caller has it already.
-    """
+def moment_integrals(L: np.ndarray) -> np.ndarray:
+    """(h+1, w+1, 3) float64 integral images of L, x L and y L (x, y: map px), in one
+    ``cv2.integral`` call: a window's mass and first moments by four look-ups each. Channel 0
+    is L's own integral, bit for bit."""
     h, w = L.shape
     xx = np.arange(w, dtype=np.float32)[None, :]
     yy = np.arange(h, dtype=np.float32)[:, None]
-    s = cv2.integral(L, sdepth=cv2.CV_64F) if integral is None else integral
-    sx, sy = (cv2.integral(img, sdepth=cv2.CV_64F) for img in (L * xx, L * yy))
+    return cv2.integral(cv2.merge([L, L * xx, L * yy]), sdepth=cv2.CV_64F)
+
+
+def mean_shift(L: np.ndarray, centres: np.ndarray, size: np.ndarray, iterations: int,
+               integrals: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Move (P, 2) window centres toward the centroid of L in (P, 2) windows; O(1) per step.
+
+    Returns the new centres and each window's mean of L after the last step. ``integrals``:
+    L's :func:`moment_integrals`, if the caller has them already.
+    """
+    h, w = L.shape
+    s = moment_integrals(L) if integrals is None else integrals
     c = centres.astype(np.float64).copy()
     half = size / 2.0
     for _ in range(iterations):
-        box = window_corners(c, half, w, h)
-        m0 = window_sums(s, *box)
-        has = m0 > 1e-9
-        c[has, 0] = window_sums(sx, *box)[has] / m0[has] + 0.5
-        c[has, 1] = window_sums(sy, *box)[has] / m0[has] + 0.5
+        sums = window_sums(s, *window_corners(c, half, w, h))  # (P, 3): mass, x and y moments
+        has = sums[:, 0] > 1e-9
+        c[has] = sums[has, 1:] / sums[has, :1] + 0.5
     x0, y0, x1, y1 = window_corners(c, half, w, h)
     area = np.maximum((x1 - x0) * (y1 - y0), 1)
-    return c, window_sums(s, x0, y0, x1, y1) / area
+    return c, window_sums(s[..., 0], x0, y0, x1, y1) / area
 
 
 def window_centroid(L: np.ndarray, centre: np.ndarray, size: np.ndarray) -> np.ndarray:
