@@ -26,18 +26,22 @@ def clusters(D: np.ndarray, link: float) -> np.ndarray:
     n = D.shape[0]
     if n == 0:
         return np.zeros(0, np.intp)
-    reach = (D <= link).astype(np.float32)
+    adjacent = D <= link
+    np.fill_diagonal(adjacent, True)  # reflexive: squaring only adds, so a fixed count is done
+    reach, count = adjacent.astype(np.float32), np.count_nonzero(adjacent)
     while True:
-        wider = (reach @ reach > 0).astype(np.float32)
-        if np.array_equal(wider, reach):
+        reach = (reach @ reach > 0).astype(np.float32)
+        wider = np.count_nonzero(reach)
+        if wider == count:
             break
-        reach = wider
-    labels = np.argmax(reach > 0, axis=1)
-    roots, inverse, counts = np.unique(labels, return_inverse=True, return_counts=True)
-    order = np.lexsort((roots, -counts))  # largest first, then by first member
-    rank = np.empty(len(roots), np.intp)
-    rank[order] = np.arange(len(roots))
-    return rank[inverse]
+        count = wider
+    labels = np.argmax(reach, axis=1)  # each group named by its first member
+    by_root = np.bincount(labels, minlength=n)
+    roots = np.flatnonzero(by_root)
+    order = roots[np.lexsort((roots, -by_root[roots]))]  # largest first, then by first member
+    rank = np.empty(n, np.intp)
+    rank[order] = np.arange(len(order))
+    return rank[labels]
 
 
 def group_centres(points: np.ndarray, labels: np.ndarray) -> np.ndarray:
