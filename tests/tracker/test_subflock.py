@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
+from scipy.sparse.csgraph import connected_components
 
 from tracker import flock, subflock
 
@@ -25,6 +27,19 @@ def test_a_chain_of_close_features_is_one_group():
     chain = np.stack([np.arange(0, 100, 9.0), np.zeros(12)], axis=1)  # 9 px steps
     assert set(subflock.clusters(flock.distances(chain), link=10)) == {0}
     assert len(set(subflock.clusters(flock.distances(chain), link=8))) == 12
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_clusters_are_the_connected_components_of_the_link_graph(seed):
+    rng = np.random.default_rng(seed)
+    pts = rng.uniform(0, 200, (int(rng.integers(1, 60)), 2))
+    D = flock.distances(pts)
+    n, components = connected_components(D <= 25, directed=False)
+    labels = subflock.clusters(D, link=25)
+    # The same partition, and groups numbered by decreasing size.
+    assert len(set(labels)) == n
+    assert all(len(set(components[labels == k])) == 1 for k in range(n))
+    assert list(np.bincount(labels)) == sorted(np.bincount(labels), reverse=True)
 
 
 def test_the_hand_group_is_not_the_larger_group_on_a_still_face_far_from_the_prediction():
