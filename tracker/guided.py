@@ -15,9 +15,10 @@ face. Each frame here:
    from the predicted position; the output is the best group's median. Groups far from it
    (features caught on the face, hair or background) are re-seeded on the hand.
 3. **Likelihood layer** (MSEPF's strength, :mod:`tracker.likelihood`): particles with
-   constant-velocity dynamics, mean-shifted on L = skin x motion around the prediction, at half
-   resolution. When the flock stops while the hand moved fast (caught on what it crossed), or
-   too few features survive, the particles lead and the flock is re-seeded there; otherwise the
+   constant-velocity dynamics, mean-shifted on L = skin x motion around the prediction, at a
+   resolution set by the hand's size (``map_cells`` px across it). When the flock stops while
+   the hand moved fast (caught on what it crossed), or too few features survive, the
+   particles lead and the flock is re-seeded there; otherwise the
    flock, more precise, leads and stray particles are brought back to it. The flock's output
    then takes one mean-shift step on L in a hand-sized window (``recentre``): features are
    densest on the fingers and the palm's edge, the hand's centre is where its skin is.
@@ -70,6 +71,7 @@ class Guided(Recovery, Tracker):
         x, y, w, h = box
         self.size = np.array([w, h], np.float64)
         self.span = (w + h) / 2
+        self.scale = likelihood.map_scale(self.size, self.p.map_cells)
         self.model = colour.learn_hue_sat(frame, box)
         self.gray = cv2.cvtColor(frame, cv2.COLOR_RGB2GRAY)
         self.frames = self.frames_lost = 0
@@ -120,7 +122,7 @@ class Guided(Recovery, Tracker):
         pts, ok = self._klt(prev, predicted)
         fl = self._flock_estimate(pts, ok, integral, origin, predicted)
         # Both candidates judged alike: the mean L of a box-sized window at each.
-        window = self.size / self.p.map_scale
+        window = self.size / self.scale
         at = np.stack([pf_centre, pf_centre if fl is None else fl[0]])
         pf_rho, flock_rho = likelihood.window_means(integral, self._to_map(at, origin), window)
         # The flock, more precise, leads unless the particles are clearly likelier; but a
@@ -137,8 +139,8 @@ class Guided(Recovery, Tracker):
             centre, size = likelihood.edge_window(out, self.size, frame.shape[:2])
             local = self._to_map(centre, origin)[0]
             for _ in range(self.p.recentre):
-                local = likelihood.window_centroid(L, local, size / self.p.map_scale)
-            out = local * self.p.map_scale + origin
+                local = likelihood.window_centroid(L, local, size / self.scale)
+            out = local * self.scale + origin
             best = max(flock_rho, pf_rho)
             strays = (labels < 0) | subflock.strays_of(labels, hand, centres,
                                                        self.p.keep_factor * 2 * self.span)
@@ -166,10 +168,10 @@ class Guided(Recovery, Tracker):
 
     def _map(self, frame: np.ndarray, prev: np.ndarray, predicted: np.ndarray
              ) -> tuple[np.ndarray, np.ndarray]:
-        """L on a region around the prediction and the particles, every map_scale-th pixel;
+        """L on a region around the prediction and the particles, every ``scale``-th pixel;
         and its origin [frame px]."""
         H, W = frame.shape[:2]
-        s = self.p.map_scale
+        s = self.scale
         reach = self.p.search_factor * self.size
         lo = np.minimum(predicted - reach, self.pos.min(0) - self.size)
         hi = np.maximum(predicted + reach, self.pos.max(0) + self.size)
@@ -184,7 +186,7 @@ class Guided(Recovery, Tracker):
     def _likelihood(self, frame: np.ndarray, prev: np.ndarray, region,
                     floor: float | None = None) -> np.ndarray:
         x0, y0, x1, y1 = region
-        s = self.p.map_scale
+        s = self.scale
         rgb, gray, before = (likelihood.every(im[y0:y1, x0:x1], s)
                              for im in (frame, self.gray, prev))
         skin = self.model.backproject(rgb).astype(np.float32) / 255.0
@@ -192,13 +194,13 @@ class Guided(Recovery, Tracker):
                                       self.p.motion_floor if floor is None else floor)
 
     def _to_map(self, xy: np.ndarray, origin: np.ndarray) -> np.ndarray:
-        return (np.asarray(xy, np.float64).reshape(-1, 2) - origin) / self.p.map_scale
+        return (np.asarray(xy, np.float64).reshape(-1, 2) - origin) / self.scale
 
     def _particles(self, L: np.ndarray, origin: np.ndarray, integrals: np.ndarray
                    ) -> np.ndarray:
         """One MSEPF step on the map: drift, mean shift, weights, resampling. Returns the
         weighted mean [frame px]."""
-        p, s = self.p, self.p.map_scale
+        p, s = self.p, self.scale
         before = self.pos.copy()
         self.pos, self.pvel = particles.drift(self.pos, self.pvel, p.position_noise * self.span,
                                               p.velocity_noise * self.span, p.velocity_damping,
@@ -231,7 +233,7 @@ class Guided(Recovery, Tracker):
         labels = subflock.clusters(flock.distances(alive), self.p.link_factor * 2 * self.span)
         centres = subflock.group_centres(alive, labels)
         lik = likelihood.window_means(integral, self._to_map(centres, origin),
-                                      self.size / (2 * self.p.map_scale))
+                                      self.size / (2 * self.scale))
         scores = subflock.group_scores(np.bincount(labels), lik, centres, predicted,
                                        self.p.gate_factor * 2 * self.span)
         hand = subflock.hand_group(scores)

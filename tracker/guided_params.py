@@ -33,8 +33,11 @@ class GuidedParams:
     motion_floor: float = rng_field(0.0, 1.0, 0.5, "weight of still skin pixels (MSEPF)")
     motion_threshold: float = rng_field(0.0, 255.0, 12.0, "grey change that is motion (MSEPF)")
     likelihood_sharpness: float = rng_field(0.0, 1000.0, 12.0, "lambda of the weights (MSEPF)")
-    map_scale: int = rng_field(1, 8, 2, "likelihood map on every map_scale-th pixel: a hand "
-                               "is tens of px wide, half resolution loses nothing of it")
+    map_cells: int = rng_field(4, 1000, 40, "the likelihood map takes every s-th pixel, s "
+                               "chosen so the hand box's shorter side spans at least this "
+                               "many: a finger is then 4-5 map px wide, enough for skin "
+                               "blobs and window means; the map's cost stays the same however "
+                               "near the hand is (table1 hands, 120-160 px: every 3rd)")
     search_factor: float = rng_field(1.0, 10.0, 2.0, "likelihood map covers the prediction "
                                      "+/- this x the box, and every particle's window")
     flock_margin: float = rng_field(0.0, 1.0, 1.0, "the particles lead where their window's "

@@ -12,7 +12,8 @@ import cv2
 import numpy as np
 
 #: Grey-level differences are dilated by a 5 x 5 square: a moving hand's inside differs from the
-#: last frame only near its edges and texture; the dilation spreads that over the hand.
+#: last frame only near its edges and texture; the dilation spreads that over the hand (map px:
+#: on the guided flock's map an eighth of the hand's width).
 MOTION_DILATE = np.ones((5, 5), np.uint8)
 
 
@@ -131,6 +132,12 @@ def window_centroid(L: np.ndarray, centre: np.ndarray, size: np.ndarray) -> np.n
         return np.asarray(centre, np.float64).copy()
     # Pixel i covers [i, i + 1): its centre is i + 0.5, as in mean_shift.
     return np.array([x0 + m["m10"] / m["m00"] + 0.5, y0 + m["m01"] / m["m00"] + 0.5])
+
+
+def map_scale(size: np.ndarray, cells: int) -> int:
+    """The step s (>= 1) of a map on every s-th pixel that puts at least ``cells`` map px
+    across the shorter side of a box of ``size`` (w, h) [px]."""
+    return max(1, int(min(size) // cells))
 
 
 def every(image: np.ndarray, s: int) -> np.ndarray:

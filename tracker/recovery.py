@@ -17,7 +17,8 @@ from tracker.api import TrackResult, box_around
 
 class Recovery:
     """Re-detection and the frame's edge, on the guided flock's state (its ``p``, ``out``,
-    ``size``, ``span``, ``model``, and its ``_likelihood``, ``_found`` and ``_result``)."""
+    ``size``, ``span``, ``scale``, ``model``, and its ``_likelihood``, ``_found`` and
+    ``_result``)."""
 
     def _redetect(self, frame: np.ndarray, prev: np.ndarray) -> TrackResult:
         """Skin blobs of the hand's size: near the last position first, then anywhere."""
@@ -49,14 +50,14 @@ class Recovery:
 
     def _skin_share(self, frame: np.ndarray, centre: np.ndarray) -> float:
         """Mean skin likelihood in [0, 1] over the hand-sized window at ``centre``, every
-        map_scale-th pixel; the part outside the frame counts as no skin."""
+        ``scale``-th pixel; the part outside the frame counts as no skin."""
         H, W = frame.shape[:2]
         x, y, w, h = box_around(centre, *self.size)
         x0, y0 = int(np.clip(x, 0, W)), int(np.clip(y, 0, H))
         x1, y1 = int(np.clip(x + w, 0, W)), int(np.clip(y + h, 0, H))
         if x1 <= x0 or y1 <= y0:
             return 0.0
-        skin = self.model.backproject(likelihood.every(frame[y0:y1, x0:x1], self.p.map_scale))
+        skin = self.model.backproject(likelihood.every(frame[y0:y1, x0:x1], self.scale))
         return float(skin.mean()) / 255.0 * (x1 - x0) * (y1 - y0) / max(w * h, 1e-9)
 
     def _reenter(self, frame: np.ndarray, prev: np.ndarray) -> bool:
@@ -87,7 +88,7 @@ class Recovery:
         (x0, y0, x1, y1), nearest the last position within about ``gate``, if likely enough;
         with ``edge``, only blobs cut by the region's border."""
         L = self._likelihood(frame, prev, region, floor)
-        s = self.p.map_scale
+        s = self.scale
         centres, areas, means, boxes = likelihood.blobs(L, self.p.blob_threshold)
         if edge:
             keep = likelihood.on_edge(boxes, L.shape)
