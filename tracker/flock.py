@@ -20,8 +20,9 @@ PLACE_TRIES, PLACE_MIN_PROB = 20, 0.5
 
 def distances(points: np.ndarray) -> np.ndarray:
     """(N, N) pairwise distances d(i, j)."""
-    diff = points[:, None, :] - points[None, :, :]
-    return np.sqrt(np.einsum("ijk,ijk->ij", diff, diff))
+    x, y = points[:, 0], points[:, 1]
+    dx, dy = x[:, None] - x[None, :], y[:, None] - y[None, :]
+    return np.sqrt(dx * dx + dy * dy)  # an (N, N, 2) einsum gives the same, 3x slower
 
 
 def medoid(D: np.ndarray) -> int:
