@@ -135,3 +135,25 @@ def test_a_window_cut_by_the_frame_is_moved_to_its_half_against_the_edge():
     assert centre.tolist() == [300, 30] and size.tolist() == [100, 60]
     centre, size = likelihood.edge_window((620, 460), (100, 120), shape)  # bottom-right corner
     assert centre.tolist() == [615, 450] and size.tolist() == [50, 60]
+
+
+def test_the_map_step_keeps_the_hand_as_many_map_px_across_however_near_it_is():
+    # A hand twice as near is twice as big: the map takes every other pixel more.
+    assert likelihood.map_scale(np.array([130.0, 170.0]), 40) == 3
+    assert likelihood.map_scale(np.array([260.0, 340.0]), 40) == 6
+    assert likelihood.map_scale(np.array([30.0, 50.0]), 40) == 1  # never coarser than the frame
+    for w in (40.0, 97.0, 300.0):
+        s = likelihood.map_scale(np.array([w, 2 * w]), 40)
+        assert 40 <= w / s < 80
+
+
+def test_mean_shift_moments_match_explicitly_weighted_sums():
+    rng = np.random.default_rng(3)
+    L = rng.random((37, 53), dtype=np.float32)
+    s = likelihood.moment_integrals(L)
+    yy, xx = np.mgrid[0:37, 0:53]
+    window = (slice(5, 20), slice(7, 31))
+    got = likelihood.window_sums(s, 7, 5, 31, 20)
+    want = [L[window].sum(), (L * xx)[window].sum(), (L * yy)[window].sum()]
+    assert np.allclose(got, want, rtol=1e-6)
+    assert np.array_equal(s[..., 0], cv2.integral(L, sdepth=cv2.CV_64F))
