@@ -72,6 +72,7 @@ class Guided(Recovery, Tracker):
         self.size = np.array([w, h], np.float64)
         self.span = (w + h) / 2
         self.scale = likelihood.map_scale(self.size, self.p.map_cells)
+        self.spread = likelihood.spread_kernel(self.p.motion_spread, self.scale)
         self.model = colour.learn_hue_sat(frame, box)
         self.gray = cv2.cvtColor(frame, cv2.COLOR_RGB2GRAY)
         self.frames = self.frames_lost = 0
@@ -191,7 +192,8 @@ class Guided(Recovery, Tracker):
                              for im in (frame, self.gray, prev))
         skin = self.model.backproject(rgb).astype(np.float32) / 255.0
         return likelihood.skin_motion(skin, gray, before, self.p.motion_threshold,
-                                      self.p.motion_floor if floor is None else floor)
+                                      self.p.motion_floor if floor is None else floor,
+                                      self.spread)
 
     def _to_map(self, xy: np.ndarray, origin: np.ndarray) -> np.ndarray:
         return (np.asarray(xy, np.float64).reshape(-1, 2) - origin) / self.scale

@@ -12,16 +12,16 @@ import cv2
 import numpy as np
 
 #: Grey-level differences are dilated by a 5 x 5 square: a moving hand's inside differs from the
-#: last frame only near its edges and texture; the dilation spreads that over the hand (map px:
-#: on the guided flock's map an eighth of the hand's width).
+#: last frame only near its edges and texture; the dilation spreads that over the hand.
 MOTION_DILATE = np.ones((5, 5), np.uint8)
 
 
 def skin_motion(skin: np.ndarray, gray: np.ndarray, prev: np.ndarray, threshold: float,
-                floor: float) -> np.ndarray:
-    """(h, w) float32 L from a skin map in [0, 1] and two grey crops of the same region."""
+                floor: float, spread: np.ndarray = MOTION_DILATE) -> np.ndarray:
+    """(h, w) float32 L from a skin map in [0, 1] and two grey crops of the same region;
+    ``spread``: the dilation's structuring element (map px)."""
     moving = cv2.absdiff(gray, prev) > threshold
-    moving = cv2.dilate(moving.astype(np.uint8), MOTION_DILATE)
+    moving = cv2.dilate(moving.astype(np.uint8), spread)
     return skin * (floor + (1 - floor) * moving.astype(np.float32))
 
 
@@ -138,6 +138,13 @@ def map_scale(size: np.ndarray, cells: int) -> int:
     """The step s (>= 1) of a map on every s-th pixel that puts at least ``cells`` map px
     across the shorter side of a box of ``size`` (w, h) [px]."""
     return max(1, int(min(size) // cells))
+
+
+def spread_kernel(radius_px: float, scale: int) -> np.ndarray:
+    """The square structuring element that spreads motion ``radius_px`` frame px either way
+    on a map of every ``scale``-th pixel (at least its own pixel)."""
+    side = 2 * int(round(radius_px / scale)) + 1
+    return np.ones((side, side), np.uint8)
 
 
 def every(image: np.ndarray, s: int) -> np.ndarray:

@@ -147,6 +147,19 @@ def test_the_map_step_keeps_the_hand_as_many_map_px_across_however_near_it_is():
         assert 40 <= w / s < 80
 
 
+def test_motion_spreads_the_same_frame_distance_on_any_map_step():
+    # One moving pixel on a map of every s-th pixel: the motion mark covers about 4 frame px
+    # either way whatever s is (MSEPF's 5 x 5 at s = 2).
+    for s, side in ((1, 9), (2, 5), (3, 3), (10, 1)):
+        gray = np.zeros((21, 21), np.uint8)
+        gray[10, 10] = 200
+        skin = np.ones((21, 21), np.float32)
+        L = likelihood.skin_motion(skin, gray, np.zeros_like(gray), 12.0, 0.5,
+                                   likelihood.spread_kernel(4.0, s))
+        assert int((L == 1.0).sum()) == side * side
+        assert np.all(L[L != 1.0] == 0.5)
+
+
 def test_mean_shift_moments_match_explicitly_weighted_sums():
     rng = np.random.default_rng(3)
     L = rng.random((37, 53), dtype=np.float32)
