@@ -9,7 +9,8 @@ lost is started again from the true box of that frame (start included in the tim
 every frame is a frame of real tracking work. The floor, measured in the same runs: one
 ``cv2.calcOpticalFlowPyrLK`` call per frame for 50 points with HandVu's settings on the full
 grey frames (conversion not counted). With ``--json``
-the last line is ``{"ms_per_frame": {...}, "lk_floor_ms": ...}``.
+the last line is ``{"ms_per_frame": {...}, "lk_floor_ms": ..., "x_htfoa": {...}}`` (each
+tracker's time over HTFOA's, median of the per-run ratios, when HTFOA runs).
 """
 
 from __future__ import annotations
@@ -70,29 +71,49 @@ def run_lockstep(names: list[str], frames: list[np.ndarray], boxes) -> dict[str,
     return {n: v / (len(frames) - 1) * 1e3 for n, v in spent.items()}
 
 
+def per_run_ratio(runs: list[dict[str, float]], a: str, b: str) -> float | None:
+    """Median over the runs of ``a``'s time over ``b``'s (None unless both ran): a ratio
+    measured within each run holds on a machine whose speed drifts between runs."""
+    if a not in runs[0] or b not in runs[0]:
+        return None
+    return statistics.median(r[a] / r[b] for r in runs)
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--json", action="store_true")
     p.add_argument("--scenario", default="quick/001")
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--trackers", default=",".join(tracker.BENCH),
-                   help="comma-separated names (default: the published four; add opencv-mil, "
+                   help="comma-separated names (default: the bench's; add opencv-mil, "
                    "plugins or import paths to compare)")
     a = p.parse_args()
-    frames, boxes = clip(a.scenario)
     names = [n.strip() for n in a.trackers.split(",") if n.strip()]
+    if a.repeats < 1 or not names:
+        p.error("--repeats must be at least 1 and --trackers name at least one tracker")
+    try:
+        for n in names:
+            tracker.make(n)
+        frames, boxes = clip(a.scenario)
+    except ValueError as exc:  # a bad tracker name or scenario (HandsimError)
+        p.error(str(exc))
     runs = [run_lockstep(names, frames, boxes) for _ in range(a.repeats)]
     med = {n: statistics.median(r[n] for r in runs) for n in names}
     lk = statistics.median(r["lk_floor"] for r in runs)
-    ratio = statistics.median(r["htfoa"] / r["fof"] for r in runs)
+    to_htfoa = {n: per_run_ratio(runs, n, "htfoa") for n in names}
     print(f"{a.scenario}: {len(frames)} frames of 640x480, median of {a.repeats} runs")
     for n, v in med.items():
-        print(f"{n:9s} {v:6.2f} ms/frame  ({v / lk:4.2f}x the LK floor)")
+        vs = "" if to_htfoa[n] is None else f", {to_htfoa[n]:4.2f}x HTFOA"
+        print(f"{n:9s} {v:6.2f} ms/frame  ({v / lk:4.2f}x the LK floor{vs})")
     print(f"LK floor  {lk:6.2f} ms/frame  (one calcOpticalFlowPyrLK, 50 points, full frame)")
-    print(f"HTFOA / FoF = {ratio:.2f} (median of the per-run ratios)")
+    fof = per_run_ratio(runs, "htfoa", "fof")
+    if fof is not None:
+        print(f"HTFOA / FoF = {fof:.2f} (median of the per-run ratios)")
     if a.json:
         print(json.dumps({"ms_per_frame": {n: round(v, 3) for n, v in med.items()},
-                          "lk_floor_ms": round(lk, 3)}))
+                          "lk_floor_ms": round(lk, 3),
+                          "x_htfoa": {n: round(r, 3) for n, r in to_htfoa.items()
+                                      if r is not None}}))
 
 
 if __name__ == "__main__":
