@@ -17,7 +17,11 @@ class GuidedParams:
                                   "where the particles are (HandVu's loss limit)")
     xi_col: float = rng_field(0.0, 100.0, 3.0, "[px] collision distance (HandVu)")
     lk_win: int = rng_field(5, 101, 23, "[px] LK window side (HandVu)")
-    lk_levels: int = rng_field(0, 6, 3, "LK pyramid levels (HandVu)")
+    lk_levels: int = rng_field(0, 6, 2, "LK pyramid levels: HandVu's 3 less one, as LK starts "
+                               "at the displacement the output's velocity predicts and two "
+                               "levels reach +/- 46 px beyond it (table1 3 seeds: 22,255 with "
+                               "3 levels and the search at 2, 22,014 with both cut; 0.4 ms "
+                               "less a frame)")
     lk_max_error: float = rng_field(1.0, 255.0, 50.0, "cv2 mean abs. patch error (HandVu)")
     link_factor: float = rng_field(0.01, 10.0, 0.15, "sub-flock link = this x (w + h): a "
                                    "finger's width, so a hand stays one group")
@@ -37,13 +41,15 @@ class GuidedParams:
                                      "near its edges and texture; MSEPF's 5 x 5 on the half-"
                                      "resolution map this flock was first set on")
     likelihood_sharpness: float = rng_field(0.0, 1000.0, 12.0, "lambda of the weights (MSEPF)")
-    map_cells: int = rng_field(4, 1000, 40, "the likelihood map takes every s-th pixel, s "
+    map_cells: int = rng_field(4, 1000, 60, "the likelihood map takes every s-th pixel, s "
                                "chosen so the hand box's shorter side spans at least this "
-                               "many: a finger is then 4-5 map px wide, enough for skin "
-                               "blobs and window means; the map's cost stays the same however "
-                               "near the hand is (table1 hands, 120-160 px: every 3rd)")
-    search_factor: float = rng_field(1.0, 10.0, 2.0, "likelihood map covers the prediction "
-                                     "+/- this x the box, and every particle's window")
+                               "many: a finger is then 6-8 map px wide; table1's 120-160 px "
+                               "hands every 2nd pixel (MSEPF's half resolution); every 3rd "
+                               "(40) lost fast hands: table1 3 seeds 21,637 against 22,255")
+    search_factor: float = rng_field(1.0, 10.0, 1.5, "likelihood map covers the prediction "
+                                     "+/- this x the box, and every particle's window: a hand "
+                                     "moves less than its size a frame (the gate), and 1.5 "
+                                     "leaves its window room past the gate (2: 0.2 ms more)")
     flock_margin: float = rng_field(0.0, 1.0, 1.0, "the particles lead where their window's "
                                     "mean L beats the flock's by this; 1: only when the flock "
                                     "is stuck or lost (a second, moving hand beside a still "
