@@ -45,7 +45,8 @@ class GuidedParams:
                                "chosen so the hand box's shorter side spans at least this "
                                "many: a finger is then 6-8 map px wide; table1's 120-160 px "
                                "hands every 2nd pixel (MSEPF's half resolution); every 3rd "
-                               "(40) lost fast hands: table1 3 seeds 21,637 against 22,255")
+                               "(40) lost fast hands: table1 3 seeds 21,637 against 22,255, "
+                               "both with the search at 2 and 3 LK levels")
     search_factor: float = rng_field(1.0, 10.0, 1.5, "likelihood map covers the prediction "
                                      "+/- this x the box, and every particle's window: a hand "
                                      "moves less than its size a frame (the gate), and 1.5 "
