@@ -20,8 +20,8 @@ class GuidedParams:
     lk_levels: int = rng_field(0, 6, 2, "LK pyramid levels: HandVu's 3 less one, as LK starts "
                                "at the displacement the output's velocity predicts and two "
                                "levels reach +/- 46 px beyond it (table1 3 seeds: 22,255 with "
-                               "3 levels and the search at 2, 22,014 with both cut; 0.4 ms "
-                               "less a frame)")
+                               "3 levels and the search at 2, 22,014 with 2 levels and the "
+                               "search at 1.5; 0.2 ms less a frame)")
     lk_max_error: float = rng_field(1.0, 255.0, 50.0, "cv2 mean abs. patch error (HandVu)")
     link_factor: float = rng_field(0.01, 10.0, 0.15, "sub-flock link = this x (w + h): a "
                                    "finger's width, so a hand stays one group")
@@ -47,10 +47,11 @@ class GuidedParams:
                                "hands every 2nd pixel (MSEPF's half resolution); every 3rd "
                                "(40) lost fast hands: table1 3 seeds 21,637 against 22,255, "
                                "both with the search at 2 and 3 LK levels")
-    search_factor: float = rng_field(1.0, 10.0, 1.5, "likelihood map covers the prediction "
+    search_factor: float = rng_field(1.0, 10.0, 1.25, "likelihood map covers the prediction "
                                      "+/- this x the box, and every particle's window: a hand "
-                                     "moves less than its size a frame (the gate), and 1.5 "
-                                     "leaves its window room past the gate (2: 0.2 ms more)")
+                                     "moves less than its size a frame (the gate), and its "
+                                     "window reaches a quarter box past the gate (table1 3 "
+                                     "seeds: 22,110 at 1.25, 22,014 at 1.5; 2: 0.4 ms more)")
     flock_margin: float = rng_field(0.0, 1.0, 1.0, "the particles lead where their window's "
                                     "mean L beats the flock's by this; 1: only when the flock "
                                     "is stuck or lost (a second, moving hand beside a still "
