@@ -47,11 +47,12 @@ class GuidedParams:
                                "hands every 2nd pixel (MSEPF's half resolution); every 3rd "
                                "(40) lost fast hands: table1 3 seeds 21,637 against 22,255, "
                                "both with the search at 2 and 3 LK levels")
-    search_factor: float = rng_field(1.0, 10.0, 1.25, "likelihood map covers the prediction "
+    search_factor: float = rng_field(1.0, 10.0, 1.0, "likelihood map covers the prediction "
                                      "+/- this x the box, and every particle's window: a hand "
-                                     "moves less than its size a frame (the gate), and its "
-                                     "window reaches a quarter box past the gate (table1 3 "
-                                     "seeds: 22,110 at 1.25, 22,014 at 1.5; 2: 0.4 ms more)")
+                                     "moves less than its size a frame (the gate), and skin "
+                                     "further out only gives the particles a face or a wall "
+                                     "to drift to (table1 3 seeds: 22,561 at 1, 22,110 at "
+                                     "1.25, 22,014 at 1.5; 2: 0.5 ms more a frame)")
     flock_margin: float = rng_field(0.0, 1.0, 1.0, "the particles lead where their window's "
                                     "mean L beats the flock's by this; 1: only when the flock "
                                     "is stuck or lost (a second, moving hand beside a still "
