@@ -11,8 +11,9 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-#: Grey-level differences are dilated by a 5 x 5 square: a moving hand's inside differs from the
-#: last frame only near its edges and texture; the dilation spreads that over the hand.
+#: MSEPF's spread of motion, a 5 x 5 square on its half-resolution map: a moving hand's inside
+#: differs from the last frame only near its edges and texture; the dilation spreads that over
+#: the hand. The guided flock sets its own in frame px (:func:`spread_kernel`).
 MOTION_DILATE = np.ones((5, 5), np.uint8)
 
 
