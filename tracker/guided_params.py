@@ -38,8 +38,8 @@ class GuidedParams:
     motion_threshold: float = rng_field(0.0, 255.0, 12.0, "grey change that is motion (MSEPF)")
     motion_spread: float = rng_field(0.0, 50.0, 4.0, "[px] grey changes spread this far (a "
                                      "dilation): a moving hand differs from the last frame "
-                                     "near its edges and texture; MSEPF's 5 x 5 on the half-"
-                                     "resolution map this flock was first set on")
+                                     "near its edges and texture; MSEPF's 5 x 5 square, on the "
+                                     "half-resolution map this flock was first set on")
     likelihood_sharpness: float = rng_field(0.0, 1000.0, 12.0, "lambda of the weights (MSEPF)")
     map_cells: int = rng_field(4, 1000, 60, "the likelihood map takes every s-th pixel, s "
                                "chosen so the hand box's shorter side spans at least this "

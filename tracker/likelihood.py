@@ -11,9 +11,9 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-#: MSEPF's spread of motion, a 5 x 5 square on its half-resolution map: a moving hand's inside
-#: differs from the last frame only near its edges and texture; the dilation spreads that over
-#: the hand. The guided flock sets its own in frame px (:func:`spread_kernel`).
+#: MSEPF's spread of motion, a 5 x 5 square (its map is the frame: 2 px either way): a moving
+#: hand's inside differs from the last frame only near its edges and texture; the dilation
+#: spreads that over the hand. The guided flock sets its own in frame px (:func:`spread_kernel`).
 MOTION_DILATE = np.ones((5, 5), np.uint8)
 
 
