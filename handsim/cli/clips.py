@@ -80,18 +80,18 @@ def fidelity(ns: argparse.Namespace) -> int:
             real.append(fd.measure(fc.real_stream(source, truth)))
     except SourceError as exc:
         raise HandsimError(str(exc)) from None
-    stats = fd.compare(sim, real)
+    stats, unmatched = fd.compare(sim, real), fd.one_sided(sim, real)
     if ns.json:
         print(json.dumps({"stats": {k: {f: v[f] for f in ("sim", "real", "ratio", "inside")}
                                     for k, v in stats.items()}}))
     else:
         print(f"suite {ns.suite} against {len(real)} real clips in {real_dir}:\n")
-        print(fd.table(stats))
+        print(fd.table(stats, unmatched))
     if out:
         out.mkdir(parents=True, exist_ok=True)
         with outputs.atomic(out / "fidelity.json") as tmp:
             tmp.write_text(json.dumps({"suite": ns.suite, "real": [c for c, _ in clips],
-                                       "stats": stats}, indent=1))
+                                       "stats": stats, "one_sided": unmatched}, indent=1))
         with outputs.atomic(out / "fidelity.png") as tmp:
             fd.plot(sim, real, stats, tmp)
         if not ns.json:

@@ -23,7 +23,11 @@ the hand):
   block's grey level (NOISE_BINS), what is left after a webcam's own denoising and compression;
 - ``survival_<k>_<bin>``: the share of LK features seeded in the hand box (every
   SEED_EVERY frames) still tracked and inside the true box k = 1, 5, 10 frames later, by the
-  hand's mean speed over those frames (bins SPEED_BINS, in hand widths per frame).
+  hand's mean speed over those frames (bins SPEED_BINS, in hand widths per frame), while the
+  hand stays away from the face; ``survival_<k>_<bin>_face`` where the hand box overlaps the
+  face box (by FACE_OVERLAP of its area) in any of those frames. A face catches features, so
+  the two are different situations: pooling them would compare a suite of face crossings with
+  real clips of hands before a plain wall.
 
 A clip's value of a statistic is the median of its samples (``speed_hw_p95``: the 95th
 percentile); the real value is that of all real samples pooled. The real range is the span
@@ -48,6 +52,7 @@ SEED_EVERY, HORIZONS, SEED_CORNERS = 5, (1, 5, 10), 50
 LK = {"winSize": (21, 21), "maxLevel": 3,
       "criteria": (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 20, 0.03)}
 SPEED_BINS = (("slow", 0.0, 0.05), ("medium", 0.05, 0.15), ("fast", 0.15, np.inf))
+FACE_OVERLAP = 0.1  # share of the hand box's area over the face box: a window "at the face"
 BOOTSTRAP, RNG_SEED = 200, 7
 
 
@@ -124,7 +129,8 @@ class ClipMeter:
         self.prev_centre = centre
         self._chroma("face", frame, _inner(face_box, frame.shape))
         self._corners(gray, hb, _clip_box(face_box, frame.shape))
-        self.window.append((gray, hb, None if hand_box is None else hand_box[2]))
+        self.window.append((gray, hb, None if hand_box is None else hand_box[2],
+                            at_face(hand_box, face_box)))
         self._survival()
         if self.prev_gray is not None and self.prev_gray.shape == gray.shape:
             for name, value in temporal_noise(self.prev_gray, gray).items():
@@ -173,7 +179,7 @@ class ClipMeter:
         start = self.k - (n - 1)
         if n < max(HORIZONS) + 1 or start % SEED_EVERY:
             return
-        gray0, hb0, w0 = self.window[0]
+        gray0, hb0, w0, face = self.window[0]
         if hb0 is None:
             return
         x0, y0, x1, y1 = hb0
@@ -185,7 +191,8 @@ class ClipMeter:
         alive = np.ones(len(pts), bool)
         centres = [np.array([(x0 + x1) / 2, (y0 + y1) / 2])]
         for step in range(1, max(HORIZONS) + 1):
-            gray, hb, _ = self.window[step]
+            gray, hb, _, face_now = self.window[step]
+            face = face or face_now
             nxt, status, _ = cv2.calcOpticalFlowPyrLK(self.window[step - 1][0], gray,
                                                       pts.reshape(-1, 1, 2), None, **LK)
             pts, alive = nxt.reshape(-1, 2), alive & (status.reshape(-1) == 1)
@@ -196,9 +203,21 @@ class ClipMeter:
                 inside = ((pts[:, 0] >= hb[0]) & (pts[:, 0] < hb[2]) & (pts[:, 1] >= hb[1])
                           & (pts[:, 1] < hb[3]))
                 speed = np.mean(np.hypot(*np.diff(np.array(centres), axis=0).T)) / w0
+                where = "_face" if face else ""
                 for name, lo, hi in SPEED_BINS:
                     if lo <= speed < hi:
-                        self._put(f"survival_{step}_{name}", float((alive & inside).mean()))
+                        self._put(f"survival_{step}_{name}{where}", float((alive & inside).mean()))
+
+
+def at_face(hand_box, face_box) -> bool:
+    """Whether the hand box (x, y, w, h) lies over the face box by FACE_OVERLAP of its area."""
+    if hand_box is None or face_box is None:
+        return False
+    hx, hy, hw, hh = (float(v) for v in hand_box)
+    fx, fy, fw, fh = (float(v) for v in face_box)
+    ix = max(0.0, min(hx + hw, fx + fw) - max(hx, fx))
+    iy = max(0.0, min(hy + hh, fy + fh) - max(hy, fy))
+    return ix * iy >= FACE_OVERLAP * max(hw * hh, 1e-9)
 
 
 def summarise(samples: Mapping[str, list[float]]) -> dict[str, float]:
@@ -249,6 +268,20 @@ def compare(sim: Mapping[str, list[float]], real_clips: list[Mapping[str, list[f
     return out
 
 
+def one_sided(sim: Mapping[str, list[float]], real_clips: list[Mapping[str, list[float]]]
+              ) -> dict[str, dict[str, float]]:
+    """{"sim": ..., "real": ...}: each side's value of the statistics only that side has
+    samples of (situations the other does not show, such as a fast hand crossing the face):
+    not compared, only shown."""
+    pooled: dict[str, list[float]] = {}
+    for clip in real_clips:
+        for k, v in clip.items():
+            pooled.setdefault(k, []).extend(v)
+    s, r = summarise(sim), summarise(pooled)
+    return {"sim": {k: round(v, 4) for k, v in s.items() if k not in r},
+            "real": {k: round(v, 4) for k, v in r.items() if k not in s}}
+
+
 def measure(stream: Iterable[tuple[np.ndarray, object, object]]) -> dict[str, list[float]]:
     """The samples of one clip given as (frame, hand box, face box) in order."""
     meter = ClipMeter()
@@ -257,7 +290,8 @@ def measure(stream: Iterable[tuple[np.ndarray, object, object]]) -> dict[str, li
     return meter.samples
 
 
-def table(stats: Mapping[str, Mapping]) -> str:
+def table(stats: Mapping[str, Mapping], unmatched: Mapping[str, Mapping] | None = None) -> str:
+    """The comparison as a Markdown table, then what only one side measured (:func:`one_sided`)."""
     lines = ["| statistic | sim | real | ratio | real range | inside |",
              "|---|---:|---:|---:|---|---|"]
     for name, v in stats.items():
@@ -266,6 +300,10 @@ def table(stats: Mapping[str, Mapping]) -> str:
                      f"{v['low']:.4g} - {v['high']:.4g} | {'yes' if v['inside'] else 'NO'} |")
     n = sum(v["inside"] for v in stats.values())
     lines.append(f"\n{n} of {len(stats)} statistics inside the real range")
+    for side, other in (("sim", "real clips"), ("real", "simulated suite")):
+        if unmatched and unmatched[side]:
+            lines.append(f"not in the {other} ({side} only, not compared): " + ", ".join(
+                f"{name} {v:.4g}" for name, v in unmatched[side].items()))
     return "\n".join(lines)
 
 

@@ -27,6 +27,32 @@ def test_chromaticity_of_a_skin_patch():
     assert (round(r, 3), round(g, 3)) == (0.444, 0.333) and spread == pytest.approx(0)
 
 
+def _moving_patch(face_box, frames=16, step=12):
+    """A textured 60 px square moving ``step`` px a frame over a plain wall, with a face box."""
+    rng = np.random.default_rng(1)
+    tex = cv2.GaussianBlur(rng.normal(128, 60, (60, 60)), (0, 0), 1.0).clip(0, 255)
+    for k in range(frames):
+        frame = np.full((480, 640, 3), 90, np.uint8)
+        x = 40 + step * k
+        frame[200:260, x:x + 60] = tex.astype(np.uint8)[..., None]
+        yield frame, np.array([x, 200, 60, 60], float), face_box
+
+
+@pytest.mark.parametrize("face, name", [((500, 20, 80, 80), "survival_5_fast"),
+                                        ((150, 180, 120, 120), "survival_5_fast_face")])
+def test_feature_survival_is_told_apart_by_the_face(face, name):
+    samples = fd.measure(_moving_patch(np.array(face, float)))
+    other = name + "_face" if not name.endswith("_face") else name[:-5]
+    assert samples[name] and other not in samples  # 12 px a frame on a 60 px hand: "fast"
+    assert np.median(samples[name]) > 0.8  # the patch's features follow it over a plain wall
+
+
+def test_a_hand_box_at_the_face():
+    assert fd.at_face([100, 100, 50, 50], [120, 120, 100, 100])
+    assert not fd.at_face([100, 100, 50, 50], [148, 148, 100, 100])  # 4 of 2500 px² over it
+    assert not fd.at_face([100, 100, 50, 50], None)
+
+
 def test_the_gap_of_a_clip_against_itself_is_inside(tmp_path, capsys):
     scenario = tmp_path / "s.toml"
     scenario.write_text('frames = 40\nseed = 3\nperson = "wei"\n[motion]\nspeed = "quick"\n')
@@ -62,3 +88,15 @@ def test_a_bad_real_folder_is_one_line(tmp_path, capsys, real, message):
     assert main(["fidelity", "--real", str(tmp_path / real)]) == 2
     err = capsys.readouterr().err.strip()
     assert message in err and len(err.splitlines()) == 1
+
+
+def test_what_no_real_clip_shows_is_listed_not_compared():
+    sim = {"survival_5_fast": [0.9, 0.8], "survival_5_fast_face": [0.2, 0.3]}
+    real = [{"survival_5_fast": [0.6]}, {"speed_hw": [0.1]}]
+    sides = fd.one_sided(sim, real)
+    assert sides == {"sim": {"survival_5_fast_face": 0.25}, "real": {"speed_hw": 0.1,
+                                                                     "speed_hw_p95": 0.1}}
+    assert set(fd.compare(sim, real)) == {"survival_5_fast"}
+    text = fd.table(fd.compare(sim, real), sides)
+    assert "(sim only, not compared): survival_5_fast_face 0.25" in text
+    assert "(real only, not compared): speed_hw 0.1" in text
