@@ -329,6 +329,6 @@ def plot(sim: Mapping[str, list[float]], real: list[Mapping[str, list[float]]], 
     for ax in list(axs.flat)[len(names):]:
         ax.axis("off")
     fig.suptitle("Simulated against real clips (boxes: quartiles, whiskers: 1.5 IQR)")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.97))  # room for the title above the top row
     fig.savefig(path)
     plt.close(fig)
