@@ -28,9 +28,11 @@ from handsim.world.scene import Scene
 
 #: Shading: blur of the height field as a fraction of finger width.
 HEIGHT_SIGMA = 0.45
-#: A part lying over another is rounded again by its own silhouette, at this share of the
-#: hand's shading (on top of the hand's own, full strength would make it look glossy).
-RAISED_SHADING = 0.5
+#: A part lying over another (a fist's folded fingers over its palm) is rounded again by its
+#: own silhouette, at this share of the hand's shading: in full, as a finger is a whole
+#: cylinder wherever it lies (at half, the outside detector found 46 % of the quick suite's
+#: fists, 26 % over the face; in full 53 % and 46 %, every other posture as often or more).
+RAISED_SHADING = 1.0
 #: The shading map is computed at 1/SHADING_SCALE resolution (it is smooth).
 SHADING_SCALE = 4
 #: A sleeve is a little darker than the shirt's front (turned from the light).
