@@ -19,7 +19,7 @@ import numpy as np
 from handsim.render import hand_shape as shape
 from handsim.render.fixed import SHIFT, fix
 from handsim.render.labels import HAND
-from handsim.world.hand_geometry import FINGER_WIDTHS, INDEX_CORNER, THUMB_WIDTH
+from handsim.world.hand_geometry import FINGER_LENS, FINGER_WIDTHS, INDEX_CORNER, THUMB_WIDTH
 from handsim.world.rig import HandPose
 
 #: Shading multipliers (x/128) of a part's rim where it lies on another part, and of a crease.
@@ -31,8 +31,8 @@ NAIL_FLEXION = 1.7
 #: A phalanx flexed toward the camera past this [rad] lies over the palm or another finger and
 #: casts a rim on it; straighter ones lie beside each other, edged by the silhouette's shading.
 OVER_FLEXION = 0.8
-#: A finger whose middle phalanx is flexed past this [rad] is curled: drawn tip first, since
-#: its knuckles are nearest the camera.
+#: A finger whose middle phalanx is flexed past this [rad] is curled: its tip is folded
+#: under, with the nail showing at the fold.
 CURLED = math.pi / 2
 
 
@@ -144,8 +144,7 @@ def draw_hand(cv: Canvases, pose: HandPose, px: dict, colours: dict, hand_px: fl
     back = pose.finger_flexion > math.pi / 2
     for f in range(4):
         joints = px["fingers"][f]
-        order = (2, 1, 0) if pose.finger_flexion[f, 1] > CURLED else (0, 1, 2)
-        for p in order:
+        for p in map(int, depth_order(pose.finger_flexion[f], FINGER_LENS[f])):
             colour = c["back"] if back[f, p] else c["tip"] if p == 2 else c["palm"]
             cv.fill_local(tuple(k[f, p] for k in polys), colour, finger_part(f, p))
             if p == 2 and pose.finger_flexion[f, 2] > NAIL_FLEXION:
@@ -154,7 +153,7 @@ def draw_hand(cv: Canvases, pose: HandPose, px: dict, colours: dict, hand_px: fl
         cv.rim([polys[2][f, p] for p in range(3) if pose.finger_flexion[f, p] > OVER_FLEXION],
                rim)
         cv.crease(list(creases[f]), thin)
-        if order[0] == 2:  # curled: the tip is folded under, its nail shows at the fold
+        if pose.finger_flexion[f, 1] > CURLED:  # the tip folded under: its nail at the fold
             _folded_nail(cv, joints, widths[f], c["nail"], rim)
     for web in shape.finger_webs(px["fingers"]):
         cv.fill(web, c["palm"], PALM_PART, convex=False)
@@ -167,6 +166,15 @@ def draw_hand(cv: Canvases, pose: HandPose, px: dict, colours: dict, hand_px: fl
     cv.crease(list(creases[4]), thin)
     _thumb_nail(cv.rgb, px["thumb"] - cv.corigin, thumb_w, c["nail"])
     cv.finish()
+
+
+def depth_order(flexion: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    """A finger's phalanges (accumulated ``flexion`` (3,) [rad] toward the camera, ``lengths``
+    (3,)) from the farthest to the nearest the camera, by their middles' depth: the order to
+    paint them in. Straight: base to tip; curled 85 deg at the MCP: the proximal phalanx,
+    then the tip folded under, then the middle phalanx, whose back faces the camera."""
+    rise = np.asarray(lengths, float) * np.sin(flexion)
+    return np.argsort(np.cumsum(rise) - rise / 2, kind="stable")
 
 
 def _fill(canvas: np.ndarray, poly: np.ndarray, colour, line_type: int, shift: int) -> None:

@@ -30,6 +30,14 @@ class Posture:
 
 _CURLED = (85.0, 100.0, 65.0)
 _STRAIGHT = (4.0, 6.0, 4.0)
+#: A fist as real ones are shown to a camera: in the 21 landmarks of the shared clips' and
+#: photos' fists (every finger's tip nearer the wrist than its PIP; 262 frames from 3 sources),
+#: in the palm's frame (wrist at 0, the middle MCP at (1, 0), the index side +y), the median
+#: of the 3 sources' medians puts the index and middle PIP knuckles 1.31 and 1.29 palm lengths
+#: out (the MCPs flex about 50 deg, not 85), the middle fingertip at 0.74 and the thumb's tip
+#: out beside the index at (1.01, 0.95), not across the fingers.
+FIST_LAYOUT = {"middle_pip": (1.29, 0.07), "middle_tip": (0.74, 0.13), "thumb_tip": (1.01, 0.95)}
+_FIST = (50.0, 100.0, 65.0)
 
 POSTURES: dict[str, Posture] = {
     # Open: the spread measured between straight fingers (``handtrack anatomy``: index-middle
@@ -38,7 +46,7 @@ POSTURES: dict[str, Posture] = {
     "spread": Posture((-24, -3, 12, 25), ((0, 2, 2),) * 4, (-12, 0, 0)),
     "relaxed": Posture((-3, 0, 3, 7), ((18, 32, 18), (20, 35, 20), (24, 38, 22), (28, 42, 25)),
                        (14, 12, 10)),
-    "fist": Posture((0, 0, 1, 3), (_CURLED,) * 4, (48, 35, 30)),
+    "fist": Posture((0, 0, 1, 3), (_FIST,) * 4, (-2, 5, 5)),  # see FIST_LAYOUT
     "point": Posture((-2, 0, 1, 3), (_STRAIGHT, _CURLED, _CURLED, _CURLED), (42, 30, 25)),
     "pinch": Posture((-2, 0, 4, 9), ((40, 55, 35), (12, 15, 8), (10, 12, 6), (10, 12, 6)),
                      (38, 22, 15)),

@@ -77,3 +77,17 @@ def test_render_writes_the_keypoints_csv(tmp_path, short):
     first = np.array(rows[1][1:], float).reshape(21, 3)
     assert np.allclose(first[:, :2], info["hand_keypoints"], atol=0.006)
     assert (first[:, 2] == info["hand_keypoints_visible"]).all()
+
+
+def test_phalanges_are_painted_farthest_first():
+    from handsim.render.hand import depth_order
+    from handsim.world.hand_geometry import FINGER_LENS
+
+    straight = np.radians([4.0, 10.0, 14.0])  # accumulated flexions
+    assert list(depth_order(straight, FINGER_LENS[1])) == [0, 1, 2]
+    # A curled finger: the proximal phalanx rises toward the camera and is painted first, the
+    # middle one folds back down in front of it; flexed 85 deg at the MCP, the tip tucks in
+    # under the middle phalanx, which is painted last.
+    for mcp in (50.0, 85.0):
+        order = depth_order(np.radians(np.cumsum([mcp, 100.0, 65.0])), FINGER_LENS[1])
+        assert order[0] == 0 and (mcp < 80 or list(order) == [0, 2, 1])

@@ -100,3 +100,16 @@ def test_a_file_that_is_not_landmarks_is_one_line(tmp_path, capsys):
     assert main(["anatomy", str(bad)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "landmark" in err[0]
+
+
+def test_the_fist_is_laid_out_as_real_fists_are():
+    # Real fists shown to a camera (the shared clips' and photos' landmarks): the PIP knuckles
+    # stand out past the MCPs, the thumb rests beside the index, not across the fingers. (Real
+    # fingers also converge toward the thumb by about 0.1 palm lengths, which the rig does not.)
+    from handsim.world.posture import FIST_LAYOUT
+
+    kp = anatomy.rig_keypoints("fist")
+    u, n, length = anatomy.palm_frame(kp)
+    local = np.stack([(kp - kp[0]) @ u, (kp - kp[0]) @ n], axis=1) / length
+    for name, i in (("middle_pip", 10), ("middle_tip", 12), ("thumb_tip", 4)):
+        assert np.hypot(*(local[i] - FIST_LAYOUT[name])) < 0.2, (name, local[i])
