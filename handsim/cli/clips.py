@@ -53,6 +53,7 @@ def fidelity(ns: argparse.Namespace) -> int:
 
     from handsim.eval import fidelity as fd
     from handsim.eval import fidelity_clips as fc
+    from handsim.eval import fidelity_report as fr
     from handsim.eval.bench import load_suite
     from tracker.live.sources import SourceError
 
@@ -86,14 +87,14 @@ def fidelity(ns: argparse.Namespace) -> int:
                                     for k, v in stats.items()}}))
     else:
         print(f"suite {ns.suite} against {len(real)} real clips in {real_dir}:\n")
-        print(fd.table(stats, unmatched))
+        print(fr.table(stats, unmatched))
     if out:
         out.mkdir(parents=True, exist_ok=True)
         with outputs.atomic(out / "fidelity.json") as tmp:
             tmp.write_text(json.dumps({"suite": ns.suite, "real": [c for c, _ in clips],
                                        "stats": stats, "one_sided": unmatched}, indent=1))
         with outputs.atomic(out / "fidelity.png") as tmp:
-            fd.plot(sim, real, stats, tmp)
+            fr.plot(sim, real, stats, tmp)
         if not ns.json:
             print(f"\nwrote {out / 'fidelity.json'}, {out / 'fidelity.png'}")
     return 0

@@ -17,6 +17,9 @@ the hand):
   chromaticity (mean and spread of r) in the inner half of each box;
 - ``corners_hand``, ``corners_face``, ``corners_background``: ``goodFeaturesToTrack`` corners
   (quality 0.01, 3 px apart) per 1000 px in each region;
+- ``texture_flat``, ``texture_block_std``: the share of the frame's NOISE_BLOCK-pixel grey
+  blocks that are flat (spread under FLAT_DN) and the median block spread [DN]: how much fine
+  grain walls and clothes show at the camera's resolution;
 - ``noise_dark``, ``noise_mid``, ``noise_bright``: temporal noise [DN]: the std of the change
   since the last frame over sqrt(2), in still, flat 8x8 blocks (mean change under STILL_DN,
   spread under FLAT_DN), by the
@@ -43,7 +46,7 @@ from collections.abc import Iterable, Mapping
 import cv2
 import numpy as np
 
-from handsim.render.sensor import temporal_noise
+from handsim.render.sensor import FLAT_DN, NOISE_BLOCK, temporal_noise
 
 MEASURE_WIDTH = 640  # [px] every frame is fitted to this width before measuring
 BLUR_MIN_SPEED = 2.0  # [px/frame] frames slower than this give no blur sample
@@ -81,6 +84,14 @@ def chroma(rgb: np.ndarray) -> tuple[float, float, float]:
     s = np.maximum(px.sum(1), 1.0)
     r, g = px[:, 0] / s, px[:, 1] / s
     return float(r.mean()), float(g.mean()), float(r.std())
+
+
+def block_spread(gray: np.ndarray) -> np.ndarray:
+    """The grey-level std [DN] of each whole NOISE_BLOCK x NOISE_BLOCK block of ``gray``."""
+    b = NOISE_BLOCK
+    h, w = gray.shape[0] // b * b, gray.shape[1] // b * b
+    blocks = gray[:h, :w].astype(np.float32).reshape(h // b, b, w // b, b)
+    return blocks.std(axis=(1, 3)).ravel()
 
 
 def blur_length(gray: np.ndarray, direction: np.ndarray) -> float:
@@ -132,6 +143,9 @@ class ClipMeter:
         self.window.append((gray, hb, None if hand_box is None else hand_box[2],
                             at_face(hand_box, face_box)))
         self._survival()
+        spread = block_spread(gray)
+        self._put("texture_flat", float((spread < FLAT_DN).mean()))
+        self._put("texture_block_std", float(np.median(spread)))
         if self.prev_gray is not None and self.prev_gray.shape == gray.shape:
             for name, value in temporal_noise(self.prev_gray, gray).items():
                 self._put(f"noise_{name}", value)
@@ -288,47 +302,3 @@ def measure(stream: Iterable[tuple[np.ndarray, object, object]]) -> dict[str, li
     for frame, hand, face in stream:
         meter.add(frame, hand, face)
     return meter.samples
-
-
-def table(stats: Mapping[str, Mapping], unmatched: Mapping[str, Mapping] | None = None) -> str:
-    """The comparison as a Markdown table, then what only one side measured (:func:`one_sided`)."""
-    lines = ["| statistic | sim | real | ratio | real range | inside |",
-             "|---|---:|---:|---:|---|---|"]
-    for name, v in stats.items():
-        ratio = "-" if v["ratio"] is None else f"{v['ratio']:.2f}"
-        lines.append(f"| {name} | {v['sim']:.4g} | {v['real']:.4g} | {ratio} | "
-                     f"{v['low']:.4g} - {v['high']:.4g} | {'yes' if v['inside'] else 'NO'} |")
-    n = sum(v["inside"] for v in stats.values())
-    lines.append(f"\n{n} of {len(stats)} statistics inside the real range")
-    for side, other in (("sim", "real clips"), ("real", "simulated suite")):
-        if unmatched and unmatched[side]:
-            lines.append(f"not in the {other} ({side} only, not compared): " + ", ".join(
-                f"{name} {v:.4g}" for name, v in unmatched[side].items()))
-    return "\n".join(lines)
-
-
-def plot(sim: Mapping[str, list[float]], real: list[Mapping[str, list[float]]], stats, path
-         ) -> None:
-    """Box plots of each statistic's samples, simulated beside real."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    names = [n for n in stats if n != "speed_hw_p95"]
-    cols = 4
-    rows = int(np.ceil(len(names) / cols))
-    fig, axs = plt.subplots(rows, cols, figsize=(3.2 * cols, 2.6 * rows), dpi=100,
-                            squeeze=False)
-    for ax, name in zip(axs.flat, names, strict=False):
-        real_v = [x for clip in real for x in clip.get(name, [])]
-        ax.boxplot([sim.get(name, []), real_v], showfliers=False)
-        ax.set_xticks([1, 2], ["sim", "real"])
-        mark = "" if stats[name]["inside"] else "  (outside)"
-        ax.set_title(name + mark, fontsize=9, color="black" if not mark else "firebrick")
-    for ax in list(axs.flat)[len(names):]:
-        ax.axis("off")
-    fig.suptitle("Simulated against real clips (boxes: quartiles, whiskers: 1.5 IQR)")
-    fig.tight_layout(rect=(0, 0, 1, 0.97))  # room for the title above the top row
-    fig.savefig(path)
-    plt.close(fig)

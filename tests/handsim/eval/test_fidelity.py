@@ -10,6 +10,7 @@ import pytest
 
 from handsim.cli import main
 from handsim.eval import fidelity as fd
+from handsim.eval import fidelity_report as fr
 
 
 def test_blur_grows_with_the_smear_along_the_motion_only():
@@ -97,6 +98,16 @@ def test_what_no_real_clip_shows_is_listed_not_compared():
     assert sides == {"sim": {"survival_5_fast_face": 0.25}, "real": {"speed_hw": 0.1,
                                                                      "speed_hw_p95": 0.1}}
     assert set(fd.compare(sim, real)) == {"survival_5_fast"}
-    text = fd.table(fd.compare(sim, real), sides)
+    text = fr.table(fd.compare(sim, real), sides)
     assert "(sim only, not compared): survival_5_fast_face 0.25" in text
     assert "(real only, not compared): speed_hw 0.1" in text
+
+
+def test_texture_reads_flat_walls_and_grainy_ones():
+    rng = np.random.default_rng(2)
+    wall = np.full((480, 640, 3), 150, np.uint8)
+    grain = np.clip(150 + rng.normal(0, 8, (480, 640, 1)), 0, 255).astype(np.uint8).repeat(3, 2)
+    flat = fd.measure([(wall, None, None)] * 2)
+    rough = fd.measure([(grain, None, None)] * 2)
+    assert flat["texture_flat"] == [1.0, 1.0] and rough["texture_flat"][0] < 0.1
+    assert rough["texture_block_std"][0] > 6 > flat["texture_block_std"][0]
