@@ -18,6 +18,10 @@ from handsim.render import textures
 WALLS = [(226, 222, 212), (214, 200, 176), (200, 202, 204), (200, 214, 196), (196, 208, 220)]
 BOOKS = [(150, 40, 40), (40, 70, 130), (50, 110, 60), (200, 170, 60), (90, 60, 40),
          (220, 220, 210), (30, 30, 35), (160, 90, 30), (110, 40, 90), (70, 120, 140)]
+#: The wall paint's fine grain (relative std of the fabric weave): real webcam frames are
+#: 59-83 % flat at 8 px (8x8 blocks under 4 DN std; median block std 1.0-2.4 DN;
+#: ``handtrack fidelity``'s ``texture_*``); at 0.05 the drawn scene was 35-41 % flat.
+WALL_WEAVE = 0.01
 DEFOCUS_SIGMA = 1.1  # [px] background blur at the user's focus distance
 #: Sheets and notes on the wall: always this many, plus up to this many more with clutter.
 NOTICES = (3, 4)
@@ -32,7 +36,7 @@ def office(height: int, width: int, clutter: int, rng: np.random.Generator) -> n
     lx = rng.uniform(0.2, 0.8) * width
     fall = 1.08 - 0.22 * np.hypot((xx - lx) / width, yy / height)
     img = (wall[None, None, :] * fall[..., None]).clip(0, 255)
-    img *= (textures.fabric(height, width, rng, folds=0.015)[..., None] / 128.0)
+    img *= (textures.fabric(height, width, rng, folds=0.015, weave=WALL_WEAVE)[..., None] / 128.0)
     img = img.clip(0, 255).astype(np.uint8)
     side = rng.integers(2)  # door on the left or the right
     _door(img, width, height, side, rng)

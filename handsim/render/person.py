@@ -32,6 +32,10 @@ FACE_HALF_W_RATIO = 0.34  # face width / face height
 FACE_UNEVENNESS = (2.0, 0.035)
 STUBBLE_DENSITY, STUBBLE_DARKEN = 0.2, 0.85
 RELIEF_STRENGTH = 0.7  # opacity of the folds' shadow at its darkest
+#: The clothes' fine weave (relative std): at webcam resolution real shirts are as flat at
+#: 8 px as the wall (see ``background.WALL_WEAVE``); at 0.05 a swaying shirt's grain also read
+#: as temporal noise in flat blocks.
+CLOTH_WEAVE = 0.01
 
 
 @dataclass(frozen=True)
@@ -250,7 +254,7 @@ def draw_torso(rgb: np.ndarray, label: np.ndarray, person: Person, tone: np.ndar
         _capsule(layer, label, elbow, hand, arm_w * 0.9, shirt * 0.92, CLOTHING)
     shaded = apply_shading(layer[..., :3], layer[..., 3], light, sigma=0.05 * s, strength=0.3,
                            scale=4)
-    textures.apply(shaded, textures.fabric(hgt, wid, rng))
+    textures.apply(shaded, textures.fabric(hgt, wid, rng, weave=CLOTH_WEAVE))
     composite(rgb, shaded, layer[..., 3])
 
 

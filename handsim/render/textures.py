@@ -42,9 +42,10 @@ def skin_detail(size: int, rng: np.random.Generator, colour: bool = True) -> np.
     return to_multiplier(m)
 
 
-def fabric(height: int, width: int, rng: np.random.Generator, folds: float = 0.12) -> np.ndarray:
-    """(h, w) fabric multiplier: fine weave plus soft folds."""
-    weave = 0.05 * smooth_noise((height, width), 0.6, rng)
+def fabric(height: int, width: int, rng: np.random.Generator, folds: float = 0.12,
+           weave: float = 0.05) -> np.ndarray:
+    """(h, w) fabric multiplier: fine weave (``weave``: its relative std) plus soft folds."""
+    weave = weave * smooth_noise((height, width), 0.6, rng)
     fold = folds * smooth_noise((height, width), 18.0, rng)
     return to_multiplier(1 + weave + fold)
 
