@@ -257,8 +257,8 @@ def _spread(values: list[float], p95: bool) -> float:
 
 def compare(sim: Mapping[str, list[float]], real_clips: list[Mapping[str, list[float]]]
             ) -> dict[str, dict]:
-    """{statistic: {"sim", "real", "ratio", "inside", "low", "high"}} for every statistic both
-    sides measured."""
+    """{statistic: {"sim", "real", "ratio", "inside", "low", "high", "n_sim", "n_real"}} for
+    every statistic both sides measured (``n_*``: how many samples each side's value rests on)."""
     pooled: dict[str, list[float]] = {}
     for clip in real_clips:
         for k, v in clip.items():
@@ -278,7 +278,7 @@ def compare(sim: Mapping[str, list[float]], real_clips: list[Mapping[str, list[f
         out[name] = {"sim": round(s[name], 4), "real": round(r[name], 4),
                      "ratio": round(s[name] / r[name], 3) if r[name] else None,
                      "inside": bool(lo <= s[name] <= hi), "low": round(lo, 4),
-                     "high": round(hi, 4)}
+                     "high": round(hi, 4), "n_sim": len(sim[base]), "n_real": len(pooled[base])}
     return out
 
 

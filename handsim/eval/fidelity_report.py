@@ -10,12 +10,13 @@ import numpy as np
 
 def table(stats: Mapping[str, Mapping], unmatched: Mapping[str, Mapping] | None = None) -> str:
     """The comparison as a Markdown table, then what only one side measured (:func:`one_sided`)."""
-    lines = ["| statistic | sim | real | ratio | real range | inside |",
-             "|---|---:|---:|---:|---|---|"]
+    lines = ["| statistic | sim | real | ratio | real range | inside | samples sim / real |",
+             "|---|---:|---:|---:|---|---|---:|"]
     for name, v in stats.items():
         ratio = "-" if v["ratio"] is None else f"{v['ratio']:.2f}"
         lines.append(f"| {name} | {v['sim']:.4g} | {v['real']:.4g} | {ratio} | "
-                     f"{v['low']:.4g} - {v['high']:.4g} | {'yes' if v['inside'] else 'NO'} |")
+                     f"{v['low']:.4g} - {v['high']:.4g} | {'yes' if v['inside'] else 'NO'} | "
+                     f"{v['n_sim']} / {v['n_real']} |")
     n = sum(v["inside"] for v in stats.values())
     lines.append(f"\n{n} of {len(stats)} statistics inside the real range")
     for side, other in (("sim", "real clips"), ("real", "simulated suite")):

@@ -100,6 +100,7 @@ def test_what_no_real_clip_shows_is_listed_not_compared():
     assert set(fd.compare(sim, real)) == {"survival_5_fast"}
     text = fr.table(fd.compare(sim, real), sides)
     assert "(sim only, not compared): survival_5_fast_face 0.25" in text
+    assert "| survival_5_fast | 0.85 | 0.6 |" in text and text.split("\n")[2].endswith("| 2 / 1 |")
     assert "(real only, not compared): speed_hw 0.1" in text
 
 
