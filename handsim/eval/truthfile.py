@@ -119,7 +119,7 @@ def truth_row(frame: int, info: dict) -> list[str]:
     if vis <= 0 or not np.all(np.isfinite(c)):
         return [str(frame), "", "", "", "", "", "", "0"]
     # Six significant digits: a fraction just under 1 must not print as 1 (fully visible).
-    return [str(frame), f"{c[0]:.2f}", f"{c[1]:.2f}", *(str(int(v)) for v in b), f"{vis:.6g}"]
+    return [str(frame), f"{c[0]:.6f}", f"{c[1]:.6f}", *(str(int(v)) for v in b), f"{vis:.6g}"]
 
 
 def keypoint_row(frame: int, info: dict) -> list[str]:
