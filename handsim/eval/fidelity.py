@@ -17,7 +17,7 @@ the hand):
   chromaticity (mean and spread of r) in the inner half of each box;
 - ``corners_hand``, ``corners_face``, ``corners_background``: ``goodFeaturesToTrack`` corners
   (quality 0.01, 3 px apart) per 1000 px in each region;
-- ``texture_flat``, ``texture_block_std``: the share of the frame's NOISE_BLOCK-pixel grey
+- ``texture_flat``, ``texture_block_std``: the share of the frame's 8x8 grey
   blocks that are flat (spread under FLAT_DN) and the median block spread [DN]: how much fine
   grain walls and clothes show at the camera's resolution;
 - ``noise_dark``, ``noise_mid``, ``noise_bright``: temporal noise [DN]: the std of the change
@@ -46,7 +46,7 @@ from collections.abc import Iterable, Mapping
 import cv2
 import numpy as np
 
-from handsim.render.sensor import FLAT_DN, NOISE_BLOCK, temporal_noise
+from handsim.render.sensor import FLAT_DN, block_spread, temporal_noise
 
 MEASURE_WIDTH = 640  # [px] every frame is fitted to this width before measuring
 BLUR_MIN_SPEED = 2.0  # [px/frame] frames slower than this give no blur sample
@@ -84,14 +84,6 @@ def chroma(rgb: np.ndarray) -> tuple[float, float, float]:
     s = np.maximum(px.sum(1), 1.0)
     r, g = px[:, 0] / s, px[:, 1] / s
     return float(r.mean()), float(g.mean()), float(r.std())
-
-
-def block_spread(gray: np.ndarray) -> np.ndarray:
-    """The grey-level std [DN] of each whole NOISE_BLOCK x NOISE_BLOCK block of ``gray``."""
-    b = NOISE_BLOCK
-    h, w = gray.shape[0] // b * b, gray.shape[1] // b * b
-    blocks = gray[:h, :w].astype(np.float32).reshape(h // b, b, w // b, b)
-    return blocks.std(axis=(1, 3)).ravel()
 
 
 def blur_length(gray: np.ndarray, direction: np.ndarray) -> float:
@@ -255,14 +247,20 @@ def _spread(values: list[float], p95: bool) -> float:
     return float(np.std(stat))
 
 
+def pool(clips: Iterable[Mapping[str, list[float]]]) -> dict[str, list[float]]:
+    """All clips' samples of each statistic together."""
+    pooled: dict[str, list[float]] = {}
+    for clip in clips:
+        for k, v in clip.items():
+            pooled.setdefault(k, []).extend(v)
+    return pooled
+
+
 def compare(sim: Mapping[str, list[float]], real_clips: list[Mapping[str, list[float]]]
             ) -> dict[str, dict]:
     """{statistic: {"sim", "real", "ratio", "inside", "low", "high", "n_sim", "n_real"}} for
     every statistic both sides measured (``n_*``: how many samples each side's value rests on)."""
-    pooled: dict[str, list[float]] = {}
-    for clip in real_clips:
-        for k, v in clip.items():
-            pooled.setdefault(k, []).extend(v)
+    pooled = pool(real_clips)
     s, r = summarise(sim), summarise(pooled)
     out = {}
     for name in sorted(set(s) & set(r)):
@@ -287,11 +285,7 @@ def one_sided(sim: Mapping[str, list[float]], real_clips: list[Mapping[str, list
     """{"sim": ..., "real": ...}: each side's value of the statistics only that side has
     samples of (situations the other does not show, such as a fast hand crossing the face):
     not compared, only shown."""
-    pooled: dict[str, list[float]] = {}
-    for clip in real_clips:
-        for k, v in clip.items():
-            pooled.setdefault(k, []).extend(v)
-    s, r = summarise(sim), summarise(pooled)
+    s, r = summarise(sim), summarise(pool(real_clips))
     return {"sim": {k: round(v, 4) for k, v in s.items() if k not in r},
             "real": {k: round(v, 4) for k, v in r.items() if k not in s}}
 

@@ -7,6 +7,8 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from handsim.eval.fidelity import pool
+
 
 def table(stats: Mapping[str, Mapping], unmatched: Mapping[str, Mapping] | None = None) -> str:
     """The comparison as a Markdown table, then what only one side measured (:func:`one_sided`)."""
@@ -35,13 +37,13 @@ def plot(sim: Mapping[str, list[float]], real: list[Mapping[str, list[float]]], 
     import matplotlib.pyplot as plt
 
     names = [n for n in stats if n != "speed_hw_p95"]
+    pooled = pool(real)
     cols = 4
     rows = int(np.ceil(len(names) / cols))
     fig, axs = plt.subplots(rows, cols, figsize=(3.2 * cols, 2.6 * rows), dpi=100,
                             squeeze=False)
     for ax, name in zip(axs.flat, names, strict=False):
-        real_v = [x for clip in real for x in clip.get(name, [])]
-        ax.boxplot([sim.get(name, []), real_v], showfliers=False)
+        ax.boxplot([sim.get(name, []), pooled.get(name, [])], showfliers=False)
         ax.set_xticks([1, 2], ["sim", "real"])
         mark = "" if stats[name]["inside"] else "  (outside)"
         ax.set_title(name + mark, fontsize=9, color="black" if not mark else "firebrick")

@@ -124,13 +124,22 @@ def jpeg(frame: np.ndarray, quality: int) -> np.ndarray:
     return cv2.cvtColor(cv2.imdecode(buf, cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB)
 
 
+def _blocks(gray: np.ndarray) -> np.ndarray:
+    """``gray``'s whole NOISE_BLOCK x NOISE_BLOCK blocks as float32 (rows, b, cols, b)."""
+    b = NOISE_BLOCK
+    h, w = (gray.shape[0] // b) * b, (gray.shape[1] // b) * b
+    return gray[:h, :w].astype(np.float32).reshape(h // b, b, w // b, b)
+
+
+def block_spread(gray: np.ndarray) -> np.ndarray:
+    """(rows, cols) grey-level std [DN] of each whole block of ``gray``: under FLAT_DN, flat."""
+    return _blocks(gray).std(axis=(1, 3))
+
+
 def temporal_noise(before: np.ndarray, after: np.ndarray) -> dict[str, float]:
     """Median temporal noise [DN] of the still blocks of two grey frames, by grey level."""
-    b = NOISE_BLOCK
-    h, w = (before.shape[0] // b) * b, (before.shape[1] // b) * b
-    a = before[:h, :w].astype(np.float32)
-    d = (after[:h, :w].astype(np.float32) - a).reshape(h // b, b, w // b, b)
-    blocks = a.reshape(h // b, b, w // b, b)
+    blocks = _blocks(before)
+    d = _blocks(after) - blocks
     level = blocks.mean(axis=(1, 3))
     std = d.std(axis=(1, 3)) / np.sqrt(2.0)
     # Still and flat: a textured block that shifts a little would read its texture as noise.
