@@ -84,14 +84,19 @@ class ArmLayer:
         d = lay.hand_depth_m
         s = lay.hand_scale
         L = self.scene.scenario.person.hand_length_m
-        px = {k: cam.project(getattr(pose, k), d) for k in
-              ("elbow", "wrist", "palm", "fingers", "thumb")}
-        px["shoulder"] = cam.project(lay.shoulder_hand_m, d)
+        # Every point drawn, projected at once: shoulder, elbow, wrist, then the hand's.
+        hand_m = np.vstack([pose.palm, pose.fingers.reshape(-1, 2), pose.thumb])
+        pts = cam.project(np.vstack([lay.shoulder_hand_m, pose.elbow, pose.wrist, hand_m]), d)
+        sh, el, wr = pts[0], pts[1], pts[2]
+        hand_pts = pts[3:]
+        npalm = len(pose.palm)
+        px = {"wrist": wr, "palm": hand_pts[:npalm],
+              "fingers": hand_pts[npalm:npalm + 16].reshape(4, 4, 2),
+              "thumb": hand_pts[npalm + 16:]}
         margin = int(0.06 * s + abs(blur_px[0]) + abs(blur_px[1])) + 4
-        allpts = np.vstack([px["shoulder"][None], px["elbow"][None], px["palm"],
-                            px["fingers"].reshape(-1, 2), px["thumb"]])
-        x0, y0 = np.floor(allpts.min(0)).astype(int) - margin
-        x1, y1 = np.ceil(allpts.max(0)).astype(int) + margin
+        box_pts = np.delete(pts, 2, axis=0)
+        x0, y0 = np.floor(box_pts.min(0)).astype(int) - margin
+        x1, y1 = np.ceil(box_pts.max(0)).astype(int) + margin
         # The label canvas is unclipped (the hand's off-frame part counts for its visibility);
         # the colour canvas only covers what the frame shows.
         origin = np.array([x0, y0], float)
@@ -100,18 +105,14 @@ class ArmLayer:
         cx0, cy0 = max(x0, 0), max(y0, 0)
         cx1, cy1 = max(min(x1, self.width), cx0 + 1), max(min(y1, self.height), cy0 + 1)
         corigin = np.array([cx0, cy0], float)
-        rgb = np.zeros((cy1 - cy0, cx1 - cx0, 3), np.uint8)
-        alpha = np.zeros((cy1 - cy0, cx1 - cx0), np.uint8)
+        rgba = np.zeros((cy1 - cy0, cx1 - cx0, 4), np.uint8)  # premultiplied colour, coverage
         c = self.colours
 
-        def cap(a, b, width, colour, value, part=0):
+        def cap(a, b, width, colour, value):
             """A capsule from a to b; a, b: (colour-canvas, label-canvas) fixed-point points."""
             t = max(1, int(round(width)))
-            cv2.line(rgb, a[0], b[0], colour, t, cv2.LINE_AA, SHIFT)
-            cv2.line(alpha, a[0], b[0], 255, t, cv2.LINE_AA, SHIFT)
+            cv2.line(rgba, a[0], b[0], colour, t, cv2.LINE_AA, SHIFT)
             cv2.line(label, a[1], b[1], value, t, cv2.LINE_8, SHIFT)
-            if part:
-                cv2.line(parts, a[1], b[1], part, t, cv2.LINE_8, SHIFT)
 
         def fixed(points):  # both canvases' fixed-point coordinates, as nested int tuples
             return [tuple(map(tuple, fix(points - o).reshape(-1, 2).tolist()))
@@ -119,11 +120,10 @@ class ArmLayer:
 
         # Arm: the upper arm from the shoulder, then the forearm, tapered to the wrist.
         arm_w = UPPER_ARM_WIDTH_M * s
-        sh, el, wr = px["shoulder"], px["elbow"], px["wrist"]
         cut = sh + 0.5 * (el - sh)  # a short sleeve ends at mid upper arm
         fc, fl = fixed(np.vstack([sh, el, cut]))
         sh_f, el_f, cut_f = ((fc[i], fl[i]) for i in range(3))
-        canvases, origins = (rgb, alpha, label), (corigin, origin)
+        canvases, origins = (rgba, label), (corigin, origin)
         if self.sleeve < 1:  # bare skin where no sleeve covers it
             cap(cut_f, el_f, arm_w, c["forearm"], ARM_SKIN)
             self._forearm(canvases, el, wr, origins, L * s, c["forearm"], ARM_SKIN)
@@ -141,17 +141,20 @@ class ArmLayer:
                           upto=1.0 if self.sleeve == 1 else min(along, 1.0))
         # Hand: palm, fingers, webs and thumb, back to front, each edge on the detail canvas,
         # which (with the raised parts' canvas) covers only the hand's box.
-        hand_pts = np.vstack([px["palm"], px["fingers"].reshape(-1, 2), px["thumb"]])
-        ah, aw = alpha.shape
-        hx0, hy0 = np.floor(hand_pts.min(0) - margin).astype(int) - (cx0, cy0)
-        hx1, hy1 = np.ceil(hand_pts.max(0) + margin).astype(int) - (cx0, cy0)
+        ah, aw = rgba.shape[:2]
+        lo, hi = np.floor(hand_pts.min(0)).astype(int) - margin, \
+            np.ceil(hand_pts.max(0)).astype(int) + margin
+        hx0, hy0 = lo - (cx0, cy0)
+        hx1, hy1 = hi - (cx0, cy0)
         hx0, hy0 = min(max(hx0, 0), aw - 1), min(max(hy0, 0), ah - 1)  # off the frame: 1 px
         hx1, hy1 = max(min(hx1, aw), hx0 + 1), max(min(hy1, ah), hy0 + 1)
         detail = np.full((hy1 - hy0, hx1 - hx0), 128, np.uint8)
         raised = np.zeros_like(detail)
-        cvs = Canvases(rgb, alpha, detail, raised, label, parts, corigin, origin,
+        cvs = Canvases(rgba, detail, raised, label, parts, corigin, origin,
                        corigin + (hx0, hy0))
-        draw_hand(cvs, pose, px, c, L * s, palm_lines(pose, cam, d, L))
+        draw_hand(cvs, pose, px, c, L * s, palm_lines(pose, cam, d, L),
+                  (*(lo - (x0, y0)), *(hi - (x0, y0))))
+        rgb, alpha = cv2.cvtColor(rgba, cv2.COLOR_RGBA2RGB), cv2.extractChannel(rgba, 3)
         sigma = HEIGHT_SIGMA * FINGER_WIDTHS[1] * L * s
         light = shade8(alpha, self.light, sigma, self.shading, scale=SHADING_SCALE)
         hand_light = light[hy0:hy1, hx0:hx1]
@@ -160,8 +163,7 @@ class ArmLayer:
             hand_light[:] = cv2.multiply(hand_light, shade_inside(
                 raised, self.light, sigma, RAISED_SHADING * self.shading, scale=SHADING_SCALE),
                 scale=1 / 128)
-        wrist = cam.project(pose.wrist, d) - corigin
-        cv2.multiply(light, skin_texture(self.skin_tex, wrist, alpha.shape), dst=light,
+        cv2.multiply(light, skin_texture(self.skin_tex, wr - corigin, alpha.shape), dst=light,
                      scale=1 / 128)
         cv2.multiply(rgb, cv2.cvtColor(light, cv2.COLOR_GRAY2RGB), dst=rgb, scale=1 / 128)
         cast_shadow(frame, alpha[hy0:hy1, hx0:hx1], (cx0 + hx0, cy0 + hy0), self.light, L * s)
@@ -172,25 +174,24 @@ class ArmLayer:
             rgb, alpha, shift = motion_blur(rgb, alpha, *blur_px)
         composite_clipped(frame, rgb, alpha, (cx0 + shift[0], cy0 + shift[1]))
         self.cover = ((cx0 + shift[0], cy0 + shift[1]), alpha)
-        keypoints = np.vstack([px["wrist"][None], px["thumb"], px["fingers"].reshape(-1, 2)])
+        keypoints = np.vstack([wr[None], px["thumb"], px["fingers"].reshape(-1, 2)])
         return LayerTruth((int(x0), int(y0)), label, head_offset, keypoints, parts)
 
     def _forearm(self, canvases, elbow, wrist, origins, Ls, colour, value,
                  upto: float = 1.0) -> None:
-        """A tapered forearm, rounded at both ends, on the (colour, alpha, label) canvases.
+        """A tapered forearm, rounded at both ends, on the (colour, label) canvases.
 
-        ``origins``: the frame positions of the colour (and alpha) canvas and of the label one;
+        ``origins``: the frame positions of the colour (RGBA) canvas and of the label one;
         ``upto`` < 1 ends it that share of the way to the wrist (a sleeve ending there).
         """
-        rgb, alpha, label = canvases
+        rgba, label = canvases
         d = wrist - elbow
         n = np.array([-d[1], d[0]]) / max(float(np.hypot(*d)), 1e-6)
         we, ww = FOREARM_WIDTHS[1] * Ls / 2, FOREARM_WIDTHS[0] * Ls / 2
         if upto != 1.0:
             wrist, ww = elbow + d * upto, we + (ww - we) * upto
         quad = np.array([elbow + n * we, wrist + n * ww, wrist - n * ww, elbow - n * we])
-        for canvas, origin, col, aa in ((rgb, origins[0], colour, cv2.LINE_AA),
-                                        (alpha, origins[0], 255, cv2.LINE_AA),
+        for canvas, origin, col, aa in ((rgba, origins[0], colour, cv2.LINE_AA),
                                         (label, origins[1], value, cv2.LINE_8)):
             cv2.fillConvexPoly(canvas, fix(quad - origin), col, aa, SHIFT)
             for centre, r in ((elbow, we), (wrist, ww)):

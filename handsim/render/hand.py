@@ -63,11 +63,11 @@ KEYPOINT_PARTS = (
 
 @dataclass
 class Canvases:
-    """The layer's canvases: colour, alpha, detail and raised over the visible box at ``corigin``,
-    label and parts over the unclipped box at ``origin`` (frame coordinates, px)."""
+    """The layer's canvases: premultiplied colour with coverage (RGBA), detail and raised over
+    the visible box at ``corigin``, label and parts over the unclipped box at ``origin`` (frame
+    coordinates, px). Colours are (r, g, b, 255): one fill draws colour and coverage."""
 
-    rgb: np.ndarray
-    alpha: np.ndarray
+    rgba: np.ndarray
     detail: np.ndarray
     raised: np.ndarray  # alpha of the parts lying over others, shaded as their own surface
     label: np.ndarray
@@ -95,16 +95,18 @@ class Canvases:
         """:meth:`fill` for a polygon already on the canvases (:meth:`local`)."""
         c, o, d = polys
         fill = cv2.fillConvexPoly if convex else _fill
-        fill(self.rgb, c, colour, cv2.LINE_AA, SHIFT)
-        fill(self.alpha, c, 255, cv2.LINE_AA, SHIFT)
+        fill(self.rgba, c, colour, cv2.LINE_AA, SHIFT)
         fill(self.detail, d, 128, cv2.LINE_AA, SHIFT)
         if self._raised:
             fill(self.raised, d, 0, cv2.LINE_AA, SHIFT)
         fill(self.parts, o, part, cv2.LINE_8, SHIFT)
 
-    def finish(self) -> None:
-        """Label the hand where a hand part was drawn (over the arm drawn before it)."""
-        np.putmask(self.label, self.parts > 0, HAND)
+    def finish(self, box: tuple[int, int, int, int]) -> None:
+        """Label the hand where a hand part was drawn (over the arm drawn before it); ``box``
+        (x0, y0, x1, y1) on the label canvas holds every hand part."""
+        x0, y0, x1, y1 = box
+        parts = self.parts[y0:y1, x0:x1]
+        np.putmask(self.label[y0:y1, x0:x1], parts > 0, HAND)
 
     def rim(self, polys: list[np.ndarray], width: int) -> None:
         """The edge the union of ``polys`` (detail-canvas fixed point) makes over what it
@@ -124,57 +126,72 @@ class Canvases:
 
 
 def draw_hand(cv: Canvases, pose: HandPose, px: dict, colours: dict, hand_px: float,
-              palm_lines: list[np.ndarray]) -> None:
+              palm_lines: list[np.ndarray], box: tuple[int, int, int, int]) -> None:
     """The palm with its lines, the fingers, their webs, then the thumb, on ``cv``.
 
     ``px``: the pose's ``palm``, ``fingers`` and ``thumb`` in frame pixels; ``hand_px``: the
-    hand's length [px]; ``palm_lines``: the palm's creases [px, frame].
+    hand's length [px]; ``palm_lines``: the palm's creases [px, frame]; ``box``: where on the
+    label canvas the hand lies (:meth:`Canvases.finish`).
     """
     c = colours
     rim = max(1, int(round(RIM_WIDTH * hand_px)))
     thin = max(1, int(round(CREASE_WIDTH * hand_px)))
     widths = np.asarray(FINGER_WIDTHS[:4], float) * hand_px
     thumb_w = THUMB_WIDTH * hand_px
-    # All geometry first, in one fixed-point array per canvas, then only drawing calls.
-    polys = cv.local(fix(shape.hand_polygons(px["fingers"], px["thumb"], widths, thumb_w)))
-    creases = cv.local(fix(_joint_creases(
-        np.concatenate([px["fingers"], px["thumb"][None]]), np.append(widths, thumb_w))))[2]
-    cv.fill(px["palm"], c["palm"], PALM_PART, convex=False)
-    cv.crease([line for line in cv.local(fix(np.asarray(palm_lines)))[2]], thin)
-    back = pose.finger_flexion > math.pi / 2
-    for f in range(4):
-        joints = px["fingers"][f]
-        for p in map(int, depth_order(pose.finger_flexion[f], FINGER_LENS[f])):
-            colour = c["back"] if back[f, p] else c["tip"] if p == 2 else c["palm"]
-            cv.fill_local(tuple(k[f, p] for k in polys), colour, finger_part(f, p))
-            if p == 2 and pose.finger_flexion[f, 2] > NAIL_FLEXION:
-                _nail(cv.rgb, joints[2] + 0.6 * (joints[3] - joints[2]) - cv.corigin,
+    fingers, thumb = px["fingers"], px["thumb"]
+    # All geometry first, fixed in one array per canvas (colour, label, detail), then only
+    # drawing calls on slices of it.
+    parts = {
+        "phalanges": shape.hand_polygons(fingers, thumb, widths, thumb_w),  # (5, 3, K, 2)
+        "creases": _joint_creases(np.concatenate([fingers, thumb[None]]),
+                                  np.append(widths, thumb_w)),  # (5, 2, 2, 2)
+        "palm": px["palm"],
+        "lines": np.asarray(palm_lines),
+        "webs": shape.finger_webs(fingers),  # (3, 4, 2)
+        "thumb_web": shape.thumb_web(thumb, px["palm"][INDEX_CORNER]),
+    }
+    flat = cv.local(fix(np.concatenate([a.reshape(-1, 2) for a in parts.values()])))
+    geo, at = {}, 0
+    for name, a in parts.items():
+        n = a.size // 2
+        geo[name] = tuple(k[at:at + n].reshape(a.shape) for k in flat)
+        at += n
+    ph, cr = geo["phalanges"], geo["creases"][2]
+    flexion = pose.finger_flexion.tolist()
+    cv.fill_local(geo["palm"], c["palm"], PALM_PART, convex=False)
+    cv.crease(list(geo["lines"][2]), thin)
+    for f, order in enumerate(depth_order(pose.finger_flexion, FINGER_LENS).tolist()):
+        joints = fingers[f]
+        for p in order:
+            colour = c["back"] if flexion[f][p] > math.pi / 2 else c["tip"] if p == 2 \
+                else c["palm"]
+            cv.fill_local(tuple(k[f, p] for k in ph), colour, finger_part(f, p))
+            if p == 2 and flexion[f][2] > NAIL_FLEXION:
+                _nail(cv.rgba, joints[2] + 0.6 * (joints[3] - joints[2]) - cv.corigin,
                       0.3 * widths[f], c["nail"])
-        cv.rim([polys[2][f, p] for p in range(3) if pose.finger_flexion[f, p] > OVER_FLEXION],
-               rim)
-        cv.crease(list(creases[f]), thin)
-        if pose.finger_flexion[f, 1] > CURLED:  # the tip folded under: its nail at the fold
+        cv.rim([ph[2][f, p] for p in range(3) if flexion[f][p] > OVER_FLEXION], rim)
+        cv.crease(list(cr[f]), thin)
+        if flexion[f][1] > CURLED:  # the tip folded under: its nail at the fold
             _folded_nail(cv, joints, widths[f], c["nail"], rim)
-    for web in shape.finger_webs(px["fingers"]):
-        cv.fill(web, c["palm"], PALM_PART, convex=False)
-    cv.fill(shape.thumb_web(px["thumb"], px["palm"][INDEX_CORNER]), c["palm"], PALM_PART,
-            convex=False)
+    for w in range(3):
+        cv.fill_local(tuple(k[w] for k in geo["webs"]), c["palm"], PALM_PART, convex=False)
+    cv.fill_local(geo["thumb_web"], c["palm"], PALM_PART, convex=False)
     for p in range(3):
-        cv.fill_local(tuple(k[4, p] for k in polys), c["tip"] if p == 2 else c["palm"],
+        cv.fill_local(tuple(k[4, p] for k in ph), c["tip"] if p == 2 else c["palm"],
                       thumb_part(p))
-    cv.rim([polys[2][4, p] for p in (1, 2)], rim)
-    cv.crease(list(creases[4]), thin)
-    _thumb_nail(cv.rgb, px["thumb"] - cv.corigin, thumb_w, c["nail"])
-    cv.finish()
+    cv.rim([ph[2][4, p] for p in (1, 2)], rim)
+    cv.crease(list(cr[4]), thin)
+    _thumb_nail(cv.rgba, thumb - cv.corigin, thumb_w, c["nail"])
+    cv.finish(box)
 
 
 def depth_order(flexion: np.ndarray, lengths: np.ndarray) -> np.ndarray:
     """A finger's phalanges (accumulated ``flexion`` (3,) [rad] toward the camera, ``lengths``
-    (3,)) from the farthest to the nearest the camera, by their middles' depth: the order to
-    paint them in. Straight: base to tip; curled 85 deg at the MCP: the proximal phalanx,
+    (3,); or (F, 3) for F fingers) from the farthest to the nearest the camera, by their
+    middles' depth: the order to paint them in. Straight: base to tip; curled 85 deg at the MCP: the proximal phalanx,
     then the tip folded under, then the middle phalanx, whose back faces the camera."""
     rise = np.asarray(lengths, float) * np.sin(flexion)
-    return np.argsort(np.cumsum(rise) - rise / 2, kind="stable")
+    return np.argsort(np.cumsum(rise, axis=-1) - rise / 2, axis=-1, kind="stable")
 
 
 def _fill(canvas: np.ndarray, poly: np.ndarray, colour, line_type: int, shift: int) -> None:
@@ -209,7 +226,7 @@ def _folded_nail(cv: Canvases, joints: np.ndarray, width: float, colour, rim: in
     angle = math.degrees(math.atan2(u[1], u[0]))
     # Semi-axes along and across the finger: a nail is 0.6 of its tip wide.
     axes = (int(0.2 * width * 16), int(0.27 * width * 16))
-    cv2.ellipse(cv.rgb, tuple(fix(centre - cv.corigin)), axes, angle, 0, 360, colour, -1,
+    cv2.ellipse(cv.rgba, tuple(fix(centre - cv.corigin)), axes, angle, 0, 360, colour, -1,
                 cv2.LINE_AA, SHIFT)
     cv2.ellipse(cv.detail, tuple(fix(centre - cv.dorigin)), axes, angle, 0, 360, RIM_SHADE,
                 max(1, rim), cv2.LINE_AA, SHIFT)

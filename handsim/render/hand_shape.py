@@ -70,10 +70,11 @@ def hand_polygons(fingers: np.ndarray, thumb: np.ndarray, finger_widths, thumb_w
     return chains(joints, radii)
 
 
-def finger_webs(fingers: np.ndarray) -> list[np.ndarray]:
-    """Quads of skin between neighbouring fingers' bases: ``fingers`` (4, 4, 2) [px]."""
+def finger_webs(fingers: np.ndarray) -> np.ndarray:
+    """Quads of skin between neighbouring fingers' bases, (3, 4, 2): ``fingers`` (4, 4, 2)
+    [px]."""
     up = fingers[:, 0] + WEB_REACH * (fingers[:, 1] - fingers[:, 0])
-    return [np.array([fingers[f, 0], up[f], up[f + 1], fingers[f + 1, 0]]) for f in range(3)]
+    return np.stack([fingers[:-1, 0], up[:-1], up[1:], fingers[1:, 0]], axis=1)
 
 
 def thumb_web(thumb: np.ndarray, index_corner: np.ndarray) -> np.ndarray:

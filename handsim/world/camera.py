@@ -36,8 +36,9 @@ class Camera:
     def project(self, xy_m: np.ndarray, depth_m: float) -> np.ndarray:
         """Map (N, 2) world points [m] on the plane z = ``depth_m`` to (N, 2) pixels (x, y)."""
         s = self.scale(depth_m)
-        xy = np.asarray(xy_m, dtype=np.float64)
-        return np.stack([self.width / 2 + s * xy[..., 0], self.height / 2 - s * xy[..., 1]], -1)
+        # One multiply-add: c - s * y is c + (-s) * y exactly, so this is the pinhole's map.
+        return (np.asarray(xy_m, dtype=np.float64) * (s, -s)
+                + (self.width / 2, self.height / 2))
 
     def unproject(self, uv_px: np.ndarray, depth_m: float) -> np.ndarray:
         """Inverse of :meth:`project` for pixels known to lie on the plane z = ``depth_m``."""
