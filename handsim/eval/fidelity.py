@@ -24,6 +24,10 @@ the hand):
   since the last frame over sqrt(2), in still, flat 8x8 blocks (mean change under STILL_DN,
   spread under FLAT_DN), by the
   block's grey level (NOISE_BINS), what is left after a webcam's own denoising and compression;
+- ``light_change``: the change of the picture's brightness since the last frame [%], the
+  relative change of the mean grey over pixels in LIGHT_RANGE (not clipped) away from the hand
+  (its box grown by LIGHT_HAND_MARGIN of its size each way) in both frames: flicker, the
+  room's drift and the camera's exposure, which real webcams hold nearly still;
 - ``survival_<k>_<bin>``: the share of LK features seeded in the hand box (every
   SEED_EVERY frames) still tracked and inside the true box k = 1, 5, 10 frames later, by the
   hand's mean speed over those frames (bins SPEED_BINS, in hand widths per frame), while the
@@ -57,6 +61,7 @@ LK = {"winSize": (21, 21), "maxLevel": 3,
 SPEED_BINS = (("slow", 0.0, 0.05), ("medium", 0.05, 0.15), ("fast", 0.15, np.inf))
 FACE_OVERLAP = 0.1  # share of the hand box's area over the face box: a window "at the face"
 BOOTSTRAP, RNG_SEED = 200, 7
+LIGHT_RANGE, LIGHT_HAND_MARGIN = (30, 220), 0.5  # [DN]; share of the hand box's size
 
 
 def _inner(box, shape) -> tuple[int, int, int, int] | None:
@@ -115,6 +120,7 @@ class ClipMeter:
         self.prev_centre: np.ndarray | None = None
         self.window: deque = deque(maxlen=max(HORIZONS) + 1)
         self.prev_gray: np.ndarray | None = None
+        self.prev_lit: np.ndarray | None = None
         self.k = 0
 
     def _put(self, name: str, value: float) -> None:
@@ -141,8 +147,24 @@ class ClipMeter:
         if self.prev_gray is not None and self.prev_gray.shape == gray.shape:
             for name, value in temporal_noise(self.prev_gray, gray).items():
                 self._put(f"noise_{name}", value)
+        self._light(gray, hand_box)
         self.prev_gray = gray
         self.k += 1
+
+    def _light(self, gray: np.ndarray, hand_box) -> None:
+        """``light_change`` against the last frame (see the module docstring)."""
+        lit = cv2.inRange(gray, *LIGHT_RANGE)
+        if hand_box is not None:
+            x, y, w, h = (float(v) for v in hand_box)
+            m = LIGHT_HAND_MARGIN
+            x0, y0 = int(max(x - m * w, 0)), int(max(y - m * h, 0))
+            lit[y0:int(max(y + (1 + m) * h, 0)), x0:int(max(x + (1 + m) * w, 0))] = 0
+        if self.prev_lit is not None and self.prev_lit.shape == lit.shape:
+            both = cv2.bitwise_and(lit, self.prev_lit)
+            if cv2.countNonZero(both):
+                before = cv2.mean(self.prev_gray, both)[0]
+                self._put("light_change", 100 * abs(cv2.mean(gray, both)[0] / before - 1))
+        self.prev_lit = lit
 
     def _chroma(self, region: str, frame: np.ndarray, box) -> None:
         if box is not None:

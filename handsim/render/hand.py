@@ -188,8 +188,9 @@ def draw_hand(cv: Canvases, pose: HandPose, px: dict, colours: dict, hand_px: fl
 def depth_order(flexion: np.ndarray, lengths: np.ndarray) -> np.ndarray:
     """A finger's phalanges (accumulated ``flexion`` (3,) [rad] toward the camera, ``lengths``
     (3,); or (F, 3) for F fingers) from the farthest to the nearest the camera, by their
-    middles' depth: the order to paint them in. Straight: base to tip; curled 85 deg at the MCP: the proximal phalanx,
-    then the tip folded under, then the middle phalanx, whose back faces the camera."""
+    middles' depth: the order to paint them in. Straight: base to tip; curled 85 deg at the
+    MCP: the proximal phalanx, then the tip folded under, then the middle phalanx, whose back
+    faces the camera."""
     rise = np.asarray(lengths, float) * np.sin(flexion)
     return np.argsort(np.cumsum(rise, axis=-1) - rise / 2, axis=-1, kind="stable")
 

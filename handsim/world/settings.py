@@ -21,7 +21,10 @@ class Lighting:
     change_span: tuple[float, float] = field(default=(0.3, 0.7),
                                             metadata=bounded(0.0, 1.0, ordered=True))
     drift: float = field(default=0.03, metadata=bounded(0.0, 0.3))  # slow auto-exposure wander
-    flicker: float = field(default=0.01, metadata=bounded(0.0, 0.2))  # mains beat, relative
+    # Mains beat, relative. Off by default: webcams' anti-flicker exposure holds real rooms
+    # still (``handtrack fidelity`` light_change: real clips change 0.05-0.10 % a frame, median;
+    # at 0.01 the simulated room changed 1.0 %, and the drift alone gives 0.05-0.08 %).
+    flicker: float = field(default=0.0, metadata=bounded(0.0, 0.2))
     temperature_k: float = field(default=4800.0, metadata=bounded(2000, 10000))
     temperature_end_k: float | None = field(default=None, metadata=bounded(2000, 10000))
     azimuth_deg: float = field(default=120.0, metadata=bounded(-360, 360))  # 90: from above

@@ -112,3 +112,19 @@ def test_texture_reads_flat_walls_and_grainy_ones():
     rough = fd.measure([(grain, None, None)] * 2)
     assert flat["texture_flat"] == [1.0, 1.0] and rough["texture_flat"][0] < 0.1
     assert rough["texture_block_std"][0] > 6 > flat["texture_block_std"][0]
+
+
+def test_light_change_reads_a_flickering_room_and_ignores_the_hand():
+    rng = np.random.default_rng(3)
+    room = np.clip(120 + rng.normal(0, 10, (480, 640, 1)), 0, 255).repeat(3, 2)
+    hand = np.array([200, 150, 100, 120], float)
+
+    def clip(gains, hand_level):
+        for k, g in enumerate(gains):
+            frame = np.clip(room * g, 0, 255).astype(np.uint8)
+            frame[150:270, 200:300] = hand_level[k]  # the hand changes; the room must not
+            yield frame, hand, None
+
+    still = fd.measure(clip([1.0] * 4, [60, 200, 90, 250]))["light_change"]
+    beat = fd.measure(clip([1.0, 1.02, 1.0, 1.02], [100] * 4))["light_change"]
+    assert still == [0.0, 0.0, 0.0] and np.allclose(beat, 2.0, atol=0.05)
