@@ -63,16 +63,26 @@ def hand_truth(layer: LayerTruth, behind: Callable[[int, int, int, int], np.ndar
     if visible == 0:
         return HandTruth((float("nan"),) * 2, (0, 0, 0, 0), 0.0, False, (X0, Y0),
                          np.zeros((0, 0), bool))
-    # On a 0/255 image the grey-level moments are 255 times the binary ones, exactly (whole
-    # numbers well inside a double), so their ratio is the same centroid, 2.5x faster.
-    m = cv2.moments(crop8)
-    cx, cy = m["m10"] / m["m00"] + X0, m["m01"] / m["m00"] + Y0
+    cx, cy = centroid(crop8)
+    cx, cy = cx + X0, cy + Y0
     bx, by, bw, bh = cv2.boundingRect(crop8)
     crop = crop8 > 0
     face = behind(X0, Y0, X1, Y1) == FACE_SKIN
     over = np.count_nonzero(face & crop) >= OVER_FACE_FRACTION * visible
     return HandTruth((float(cx), float(cy)), (bx + X0, by + Y0, bw, bh), visible / total,
                      bool(over), (X0, Y0), crop)
+
+
+def centroid(mask8: np.ndarray) -> tuple[float, float]:
+    """Centroid (x, y) [px] of a 0/255 uint8 mask with at least one pixel set.
+
+    From its column and row sums (whole numbers, exact in a double), as the binary image
+    moments m10 / m00 and m01 / m00 would give it, in a third of ``cv2.moments``' time.
+    """
+    cols = cv2.reduce(mask8, 0, cv2.REDUCE_SUM, dtype=cv2.CV_32S).ravel().astype(np.float64)
+    rows = cv2.reduce(mask8, 1, cv2.REDUCE_SUM, dtype=cv2.CV_32S).ravel().astype(np.float64)
+    total = cols.sum()
+    return float(cols @ np.arange(len(cols)) / total), float(rows @ np.arange(len(rows)) / total)
 
 
 def on_hand(truth: HandTruth, point: np.ndarray) -> bool:

@@ -204,13 +204,16 @@ class Rig:
 
     def step(self, wrist_targets: np.ndarray, angle_targets: np.ndarray) -> None:
         """Advance one frame; targets are (substeps, 2) wrist positions and (substeps,) rolls."""
-        inv_dt = 1.0 / self.dt
-        for i in range(self.substeps):
-            target = wrist_targets[i]
-            nxt = wrist_targets[min(i + 1, self.substeps - 1)]
-            self.driver.velocity = tuple((nxt - target) * inv_dt)
-            self.driver.position = tuple(target)
-            self.driver.angle = float(angle_targets[i])
+        n = self.substeps
+        targets = np.asarray(wrist_targets[:n], float)
+        # Each sub-step's driver velocity is toward the next target; the last one holds still.
+        ahead = np.vstack([targets[1:], targets[-1:]])
+        velocity = ((ahead - targets) * (1.0 / self.dt)).tolist()
+        position, angle = targets.tolist(), np.asarray(angle_targets[:n], float).tolist()
+        for i in range(n):
+            self.driver.velocity = tuple(velocity[i])
+            self.driver.position = tuple(position[i])
+            self.driver.angle = angle[i]
             self.space.step(self.dt)
 
     # -- reading --------------------------------------------------------------------------

@@ -40,8 +40,10 @@ class CameraConfig:
 
     hfov_deg: float = field(default=60.0, metadata=bounded(40, 100))
     # Noise std at mid grey [DN] at gain 1 (darker and clipping pixels get less, as measured on
-    # real webcam clips; see handsim.render.sensor).
-    noise_sigma: float = field(default=0.65, metadata=bounded(0.0, 20.0))
+    # real webcam clips; see handsim.render.sensor). ``handtrack fidelity``: real clips' flat
+    # mid-grey blocks change 0.35 DN (pooled; 0.09-0.54 by clip); at 0.65 the simulated ones
+    # read 0.60 once the room stopped flickering, at 0.38 they read 0.35.
+    noise_sigma: float = field(default=0.38, metadata=bounded(0.0, 20.0))
     exposure: float = field(default=0.5, metadata=bounded(0.0, 1.0))  # shutter / frame time
     #: Automatic exposure and white balance (:mod:`handsim.world.exposure`): the exposure
     #: above is the nominal one, lengthened to the frame time and then helped by up to
