@@ -51,6 +51,7 @@ class LayerTruth:
     head_offset: tuple[int, int]
     keypoints: np.ndarray  # (21, 2) float64 [px]
     parts: np.ndarray  # (h, w) uint8: the hand part drawn last at each pixel, 0 off the hand
+    hand_box: tuple[int, int, int, int] | None = None  # (x0, y0, x1, y1) on label: every HAND
 
 
 class ArmLayer:
@@ -152,8 +153,8 @@ class ArmLayer:
         raised = np.zeros_like(detail)
         cvs = Canvases(rgba, detail, raised, label, parts, corigin, origin,
                        corigin + (hx0, hy0))
-        draw_hand(cvs, pose, px, c, L * s, palm_lines(pose, cam, d, L),
-                  (*(lo - (x0, y0)), *(hi - (x0, y0))))
+        hand_box = (*map(int, lo - (x0, y0)), *map(int, hi - (x0, y0)))
+        draw_hand(cvs, pose, px, c, L * s, palm_lines(pose, cam, d, L), hand_box)
         rgb, alpha = cv2.cvtColor(rgba, cv2.COLOR_RGBA2RGB), cv2.extractChannel(rgba, 3)
         sigma = HEIGHT_SIGMA * FINGER_WIDTHS[1] * L * s
         light = shade8(alpha, self.light, sigma, self.shading, scale=SHADING_SCALE)
@@ -175,7 +176,7 @@ class ArmLayer:
         composite_clipped(frame, rgb, alpha, (cx0 + shift[0], cy0 + shift[1]))
         self.cover = ((cx0 + shift[0], cy0 + shift[1]), alpha)
         keypoints = np.vstack([wr[None], px["thumb"], px["fingers"].reshape(-1, 2)])
-        return LayerTruth((int(x0), int(y0)), label, head_offset, keypoints, parts)
+        return LayerTruth((int(x0), int(y0)), label, head_offset, keypoints, parts, hand_box)
 
     def _forearm(self, canvases, elbow, wrist, origins, Ls, colour, value,
                  upto: float = 1.0) -> None:

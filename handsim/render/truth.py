@@ -53,7 +53,13 @@ def hand_truth(layer: LayerTruth, behind: Callable[[int, int, int, int], np.ndar
     """Hand truth from the moving layer; ``behind(x0, y0, x1, y1)`` gives the labels under it."""
     H, W = frame_shape
     ox, oy = layer.origin
-    hand8 = cv2.compare(layer.label, HAND, cv2.CMP_EQ)  # 255 on the hand, as uint8 for cv2
+    label = layer.label
+    if layer.hand_box is not None:  # the hand lies in this box: the rest need not be read
+        bx0, by0, bx1, by1 = layer.hand_box
+        bx0, by0 = max(bx0, 0), max(by0, 0)
+        label = label[by0:by1, bx0:bx1]
+        ox, oy = ox + bx0, oy + by0
+    hand8 = cv2.compare(label, HAND, cv2.CMP_EQ)  # 255 on the hand, as uint8 for cv2
     total = cv2.countNonZero(hand8)
     h, w = hand8.shape
     X0, Y0, X1, Y1 = max(ox, 0), max(oy, 0), min(ox + w, W), min(oy + h, H)
