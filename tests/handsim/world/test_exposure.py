@@ -59,3 +59,17 @@ def test_white_balance_settles_to_its_partial_correction_with_a_lag():
     # Just after the change the camera still corrects for the old light: a stronger cast.
     cast = lambda g: g[0] / g[2]  # noqa: E731
     assert cast(out[11]) > cast(out[-1]) > cast(out[0])
+
+
+def test_a_default_room_holds_as_still_as_a_real_webcam_and_a_flickering_one_beats():
+    from handsim.world.lighting import LightingTimeline
+    from handsim.world.settings import Lighting
+
+    def change(lighting):  # the picture's relative change frame to frame, median
+        room = LightingTimeline(lighting, 300, 30, np.random.default_rng(0)).gain
+        brightness = auto_exposure(room, 30, CAM)[2]
+        return float(np.median(np.abs(np.diff(brightness) / brightness[:-1])))
+
+    # Real webcam clips change 0.05-0.10 % a frame (median; handtrack fidelity light_change).
+    assert change(Lighting()) < 0.001
+    assert change(Lighting(flicker=0.01)) > 0.005  # a 1 % mains beat, asked for
