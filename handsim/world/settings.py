@@ -42,7 +42,7 @@ class CameraConfig:
     # Noise std at mid grey [DN] at gain 1 (darker and clipping pixels get less, as measured on
     # real webcam clips; see handsim.render.sensor). ``handtrack fidelity``: real clips' flat
     # mid-grey blocks change 0.35 DN (pooled; 0.09-0.54 by clip); at 0.65 the simulated ones
-    # read 0.60 once the room stopped flickering, at 0.38 they read 0.35.
+    # read 0.60 once the room stopped flickering, at 0.38 they read 0.39 (quick suite).
     noise_sigma: float = field(default=0.38, metadata=bounded(0.0, 20.0))
     exposure: float = field(default=0.5, metadata=bounded(0.0, 1.0))  # shutter / frame time
     #: Automatic exposure and white balance (:mod:`handsim.world.exposure`): the exposure
