@@ -95,9 +95,8 @@ class ArmLayer:
               "fingers": hand_pts[npalm:npalm + 16].reshape(4, 4, 2),
               "thumb": hand_pts[npalm + 16:]}
         margin = int(0.06 * s + abs(blur_px[0]) + abs(blur_px[1])) + 4
-        box_pts = np.delete(pts, 2, axis=0)
-        x0, y0 = np.floor(box_pts.min(0)).astype(int) - margin
-        x1, y1 = np.ceil(box_pts.max(0)).astype(int) + margin
+        x0, y0 = np.floor(pts.min(0)).astype(int) - margin
+        x1, y1 = np.ceil(pts.max(0)).astype(int) + margin
         # The label canvas is unclipped (the hand's off-frame part counts for its visibility);
         # the colour canvas only covers what the frame shows.
         origin = np.array([x0, y0], float)

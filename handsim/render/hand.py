@@ -85,14 +85,11 @@ class Canvases:
         """Fixed-point points [frame] on the colour, label and detail canvases."""
         return tuple(fixed - at for at in self._at)
 
-    def fill(self, poly: np.ndarray, colour, part: int, convex: bool = True) -> None:
-        """One polygon [px, frame] of hand part ``part`` on every canvas, clearing the detail
-        beneath it (the label canvas takes the hand from the parts: :meth:`finish`)."""
-        self.fill_local(self.local(fix(poly)), colour, part, convex)
-
     def fill_local(self, polys: tuple[np.ndarray, np.ndarray, np.ndarray], colour, part: int,
                    convex: bool = True) -> None:
-        """:meth:`fill` for a polygon already on the canvases (:meth:`local`)."""
+        """One polygon of hand part ``part``, already on the canvases (:meth:`local`), on every
+        canvas, clearing the detail beneath it (the label canvas takes the hand from the parts:
+        :meth:`finish`)."""
         c, o, d = polys
         fill = cv2.fillConvexPoly if convex else _fill
         fill(self.rgba, c, colour, cv2.LINE_AA, SHIFT)
