@@ -280,25 +280,31 @@ def pool(clips: Iterable[Mapping[str, list[float]]]) -> dict[str, list[float]]:
 
 def compare(sim: Mapping[str, list[float]], real_clips: list[Mapping[str, list[float]]]
             ) -> dict[str, dict]:
-    """{statistic: {"sim", "real", "ratio", "inside", "low", "high", "n_sim", "n_real"}} for
-    every statistic both sides measured (``n_*``: how many samples each side's value rests on)."""
+    """{statistic: {"sim", "real", "ratio", "inside", "low", "high", "n_sim", "n_real",
+    "by_clip"}} for every statistic both sides measured (``n_*``: how many samples each side's
+    value rests on; ``by_clip``: each real clip's own value, in ``real_clips``' order, None
+    where it has no sample: which clip sets which end of the range)."""
     pooled = pool(real_clips)
     s, r = summarise(sim), summarise(pooled)
     out = {}
     for name in sorted(set(s) & set(r)):
         base = "speed_hw" if name == "speed_hw_p95" else name
-        lows, highs = [], []
+        lows, highs, by_clip = [], [], []
         for clip in real_clips:
             if base in clip and clip[base]:
                 value = summarise({base: clip[base]})[name]
                 e = 2 * _spread(clip[base], name == "speed_hw_p95")
                 lows.append(value - e)
                 highs.append(value + e)
+                by_clip.append(round(value, 4))
+            else:
+                by_clip.append(None)
         lo, hi = min(lows), max(highs)
         out[name] = {"sim": round(s[name], 4), "real": round(r[name], 4),
                      "ratio": round(s[name] / r[name], 3) if r[name] else None,
                      "inside": bool(lo <= s[name] <= hi), "low": round(lo, 4),
-                     "high": round(hi, 4), "n_sim": len(sim[base]), "n_real": len(pooled[base])}
+                     "high": round(hi, 4), "n_sim": len(sim[base]), "n_real": len(pooled[base]),
+                     "by_clip": by_clip}
     return out
 
 

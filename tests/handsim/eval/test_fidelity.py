@@ -128,3 +128,11 @@ def test_light_change_reads_a_flickering_room_and_ignores_the_hand():
     still = fd.measure(clip([1.0] * 4, [60, 200, 90, 250]))["light_change"]
     beat = fd.measure(clip([1.0, 1.02, 1.0, 1.02], [100] * 4))["light_change"]
     assert still == [0.0, 0.0, 0.0] and np.allclose(beat, 2.0, atol=0.05)
+
+
+def test_each_real_clip_s_own_value_is_kept_to_see_which_sets_the_range():
+    sim = {"hand_r": [0.42, 0.43]}
+    real = [{"hand_r": [0.40, 0.40, 0.40]}, {"speed_hw": [0.1]}, {"hand_r": [0.44, 0.44]}]
+    stat = fd.compare(sim, real)["hand_r"]
+    assert stat["by_clip"] == [0.4, None, 0.44]
+    assert stat["low"] == 0.4 and stat["high"] == 0.44 and stat["inside"]
