@@ -5,9 +5,12 @@
 
 Each figure is the median of ``--repeats`` runs of ``--steps`` steps (the machine is shared and
 noisy). Two processes use Gymnasium's async vector env (shared memory, no copy of the batch,
-one OpenCV thread per worker); a vector step counts as two env steps.
+one OpenCV thread per worker); a vector step counts as two env steps. Two independent processes
+(one OpenCV thread each, each stepping its own env, as ``handtrack bench --jobs 2`` runs) give
+the throughput without the vector env's own cost: their steps/s summed.
 With ``--plate`` the scenario runs over that plate (read and measured once per env, before the
-clock starts). With ``--json`` the last line is ``{"steps_per_s": ..., "steps_per_s_2proc": ...}``.
+clock starts). With ``--json`` the last line is
+``{"steps_per_s": ..., "steps_per_s_2proc": ..., "steps_per_s_2indep": ...}``.
 """
 
 from __future__ import annotations
@@ -16,6 +19,7 @@ import argparse
 import dataclasses
 import functools
 import json
+import multiprocessing
 import statistics
 import time
 from pathlib import Path
@@ -60,6 +64,25 @@ def two_processes(scenario, steps: int) -> float:
     return rate
 
 
+def _independent_worker(scenario, steps: int, out) -> None:
+    cv2.setNumThreads(1)  # one process per core
+    out.put(one_process(scenario, steps))
+
+
+def independent(scenario, steps: int, n: int = 2) -> float:
+    """Summed steps/s of ``n`` processes each stepping its own env at once."""
+    ctx = multiprocessing.get_context("spawn")
+    out = ctx.Queue()
+    procs = [ctx.Process(target=_independent_worker, args=(scenario, steps, out))
+             for _ in range(n)]
+    for p in procs:
+        p.start()
+    total = sum(out.get() for _ in procs)
+    for p in procs:
+        p.join()
+    return total
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--json", action="store_true")
@@ -76,15 +99,19 @@ def main() -> None:
             scenario.scene, plate=str(Path(a.plate).resolve()), plate_frames=frames))
     one = [one_process(scenario, a.steps) for _ in range(a.repeats)]
     two = [two_processes(scenario, a.steps) for _ in range(a.repeats)]
-    r1, r2 = statistics.median(one), statistics.median(two)
+    indep = [independent(scenario, a.steps) for _ in range(a.repeats)]
+    r1, r2, r3 = statistics.median(one), statistics.median(two), statistics.median(indep)
     over = f" over {a.plate}" if a.plate else ""
     print(f"scenario {a.scenario}{over}, {a.steps} steps x {a.repeats} runs, median")
     print(f"1 process : {r1:7.1f} steps/s  ({1000 / r1:.2f} ms/step)  runs: "
           + ", ".join(f"{v:.0f}" for v in one))
     print(f"2 process : {r2:7.1f} steps/s  ({r2 / r1:.2f}x)  runs: "
           + ", ".join(f"{v:.0f}" for v in two))
+    print(f"2 independent: {r3:7.1f} steps/s  ({r3 / r1:.2f}x)  runs: "
+          + ", ".join(f"{v:.0f}" for v in indep))
     if a.json:
-        print(json.dumps({"steps_per_s": round(r1, 1), "steps_per_s_2proc": round(r2, 1)}))
+        print(json.dumps({"steps_per_s": round(r1, 1), "steps_per_s_2proc": round(r2, 1),
+                          "steps_per_s_2indep": round(r3, 1)}))
 
 
 if __name__ == "__main__":
