@@ -138,7 +138,7 @@ def draw_hand(cv: Canvases, pose: HandPose, px: dict, colours: dict, hand_px: fl
     fingers, thumb = px["fingers"], px["thumb"]
     # All geometry first, fixed in one array per canvas (colour, label, detail), then only
     # drawing calls on slices of it.
-    parts = {
+    shapes = {
         "phalanges": shape.hand_polygons(fingers, thumb, widths, thumb_w),  # (5, 3, K, 2)
         "creases": _joint_creases(np.concatenate([fingers, thumb[None]]),
                                   np.append(widths, thumb_w)),  # (5, 2, 2, 2)
@@ -147,9 +147,9 @@ def draw_hand(cv: Canvases, pose: HandPose, px: dict, colours: dict, hand_px: fl
         "webs": shape.finger_webs(fingers),  # (3, 4, 2)
         "thumb_web": shape.thumb_web(thumb, px["palm"][INDEX_CORNER]),
     }
-    flat = cv.local(fix(np.concatenate([a.reshape(-1, 2) for a in parts.values()])))
+    flat = cv.local(fix(np.concatenate([a.reshape(-1, 2) for a in shapes.values()])))
     geo, at = {}, 0
-    for name, a in parts.items():
+    for name, a in shapes.items():
         n = a.size // 2
         geo[name] = tuple(k[at:at + n].reshape(a.shape) for k in flat)
         at += n

@@ -55,8 +55,7 @@ def hand_truth(layer: LayerTruth, behind: Callable[[int, int, int, int], np.ndar
     ox, oy = layer.origin
     label = layer.label
     if layer.hand_box is not None:  # the hand lies in this box: the rest need not be read
-        bx0, by0, bx1, by1 = layer.hand_box
-        bx0, by0 = max(bx0, 0), max(by0, 0)
+        bx0, by0, bx1, by1 = layer.hand_box  # inside the label canvas, by construction
         label = label[by0:by1, bx0:bx1]
         ox, oy = ox + bx0, oy + by0
     hand8 = cv2.compare(label, HAND, cv2.CMP_EQ)  # 255 on the hand, as uint8 for cv2
