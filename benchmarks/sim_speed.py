@@ -15,20 +15,19 @@ clock starts). With ``--json`` the last line is
 
 from __future__ import annotations
 
-import argparse
-import dataclasses
 import functools
 import json
 import multiprocessing
 import statistics
 import time
-from pathlib import Path
 
 import cv2
 import gymnasium as gym
 import numpy as np
 
 import handsim  # noqa: F401  (registers the env)
+from handsim.cli import args
+from handsim.errors import HandsimError
 from handsim.world.scenario import load_scenario
 
 
@@ -84,20 +83,18 @@ def independent(scenario, steps: int, n: int = 2) -> float:
 
 
 def main() -> None:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = args.Parser(prog="sim_speed.py", description=__doc__.splitlines()[0])
     p.add_argument("--json", action="store_true")
     p.add_argument("--scenario", default="quick/001")
-    p.add_argument("--steps", type=int, default=300)
-    p.add_argument("--repeats", type=int, default=5)
-    p.add_argument("--plate", default=None)
-    p.add_argument("--plate-frames", default=None, help="A:B, 0-based, both included")
+    p.add_argument("--steps", type=args.positive, default=300)
+    p.add_argument("--repeats", type=args.positive, default=5)
+    args.plate_options(p)
     a = p.parse_args()
-    scenario = load_scenario(a.scenario)
-    if a.plate:
-        frames = tuple(int(v) for v in a.plate_frames.split(":")) if a.plate_frames else None
-        scenario = dataclasses.replace(scenario, scene=dataclasses.replace(
-            scenario.scene, plate=str(Path(a.plate).resolve()), plate_frames=frames))
-    one = [one_process(scenario, a.steps) for _ in range(a.repeats)]
+    try:
+        scenario = args.over_plate(load_scenario(a.scenario), a)
+        one = [one_process(scenario, a.steps) for _ in range(a.repeats)]
+    except HandsimError as exc:  # a bad scenario or plate: one line, before any worker starts
+        p.exit(args.EXIT_USER_ERROR, f"{p.prog}: error: {exc}\n")
     two = [two_processes(scenario, a.steps) for _ in range(a.repeats)]
     indep = [independent(scenario, a.steps) for _ in range(a.repeats)]
     r1, r2, r3 = statistics.median(one), statistics.median(two), statistics.median(indep)
