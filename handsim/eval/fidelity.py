@@ -14,7 +14,8 @@ the hand):
   short on smooth texture (box blurs of 5, 9, 15 px on sigma-1 noise read 1.9, 4.9, 9.4): a
   scale to compare simulated and real clips by, not a length to quote;
 - ``hand_r``, ``hand_g``, ``hand_r_spread``, ``face_r``, ``face_g``, ``face_r_spread``: the
-  chromaticity (mean and spread of r) in the inner half of each box;
+  chromaticity (mean and spread of r) in the inner half of each box; ``hand_grain``,
+  ``face_grain``: the fine grain of its grey there [DN] (:func:`~.image_measures.grain`);
 - ``corners_hand``, ``corners_face``, ``corners_background``: ``goodFeaturesToTrack`` corners
   (quality 0.01, 3 px apart) per 1000 px in each region;
 - ``texture_flat``, ``texture_block_std``: the share of the frame's 8x8 grey
@@ -50,6 +51,7 @@ from collections.abc import Iterable, Mapping
 import cv2
 import numpy as np
 
+from handsim.eval.image_measures import blur_length, chroma, grain
 from handsim.render.sensor import FLAT_DN, block_spread, temporal_noise
 
 MEASURE_WIDTH = 640  # [px] every frame is fitted to this width before measuring
@@ -81,25 +83,6 @@ def _clip_box(box, shape) -> tuple[int, int, int, int] | None:
     x0, y0 = int(max(np.floor(x), 0)), int(max(np.floor(y), 0))
     x1, y1 = int(min(np.ceil(x + w), shape[1])), int(min(np.ceil(y + h), shape[0]))
     return (x0, y0, x1, y1) if x1 - x0 >= 4 and y1 - y0 >= 4 else None
-
-
-def chroma(rgb: np.ndarray) -> tuple[float, float, float]:
-    """Mean r, mean g and the std of r of an (h, w, 3) RGB crop."""
-    px = rgb.reshape(-1, 3).astype(np.float64)
-    s = np.maximum(px.sum(1), 1.0)
-    r, g = px[:, 0] / s, px[:, 1] / s
-    return float(r.mean()), float(g.mean()), float(r.std())
-
-
-def blur_length(gray: np.ndarray, direction: np.ndarray) -> float:
-    """Blur length [px] along unit ``direction`` from the gradient std along and across it."""
-    g = gray.astype(np.float32)
-    gx = cv2.Sobel(g, cv2.CV_32F, 1, 0, ksize=3)
-    gy = cv2.Sobel(g, cv2.CV_32F, 0, 1, ksize=3)
-    dx, dy = direction
-    along = float(np.std(gx * dx + gy * dy))
-    across = float(np.std(-gx * dy + gy * dx))
-    return max((across / max(along, 1e-6)) ** 2 - 1.0, 0.0)
 
 
 def fit_width(frame: np.ndarray, *boxes):
@@ -136,7 +119,7 @@ class ClipMeter:
         if hb is not None:
             self._hand(frame, gray, hand_box, centre)
         self.prev_centre = centre
-        self._chroma("face", frame, _inner(face_box, frame.shape))
+        self._region("face", frame, gray, _inner(face_box, frame.shape))
         self._corners(gray, hb, _clip_box(face_box, frame.shape))
         self.window.append((gray, hb, None if hand_box is None else hand_box[2],
                             at_face(hand_box, face_box)))
@@ -166,16 +149,19 @@ class ClipMeter:
                 self._put("light_change", 100 * abs(cv2.mean(gray, both)[0] / before - 1))
         self.prev_lit = lit
 
-    def _chroma(self, region: str, frame: np.ndarray, box) -> None:
+    def _region(self, region: str, frame: np.ndarray, gray: np.ndarray, box) -> None:
+        """Colour and grain of the inner ``box`` (x0, y0, x1, y1) of the hand or face."""
         if box is not None:
-            r, g, spread = chroma(frame[box[1]:box[3], box[0]:box[2]])
+            sl = np.s_[box[1]:box[3], box[0]:box[2]]
+            r, g, spread = chroma(frame[sl])
             self._put(f"{region}_r", r)
             self._put(f"{region}_g", g)
             self._put(f"{region}_r_spread", spread)
+            self._put(f"{region}_grain", grain(gray[sl]))
 
     def _hand(self, frame, gray, hand_box, centre) -> None:
         inner = _inner(hand_box, frame.shape)
-        self._chroma("hand", frame, inner)
+        self._region("hand", frame, gray, inner)
         if self.prev_centre is None:
             return
         motion = centre - self.prev_centre

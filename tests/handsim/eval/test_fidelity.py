@@ -13,21 +13,6 @@ from handsim.eval import fidelity as fd
 from handsim.eval import fidelity_report as fr
 
 
-def test_blur_grows_with_the_smear_along_the_motion_only():
-    rng = np.random.default_rng(0)
-    noise = cv2.GaussianBlur(rng.normal(0, 40, (200, 200)).astype(np.float32), (0, 0), 1.0)
-    tex = np.clip(128 + noise, 0, 255).astype(np.uint8)
-    along = [fd.blur_length(cv2.blur(tex, (n, 1))[20:-20, 20:-20], np.array([1.0, 0.0]))
-             for n in (1, 5, 9, 15)]
-    assert along[0] < 0.2 and np.all(np.diff(along) > 1)
-    assert fd.blur_length(cv2.blur(tex, (9, 1))[20:-20, 20:-20], np.array([0.0, 1.0])) < 0.1
-
-
-def test_chromaticity_of_a_skin_patch():
-    r, g, spread = fd.chroma(np.full((10, 10, 3), (200, 150, 100), np.uint8))
-    assert (round(r, 3), round(g, 3)) == (0.444, 0.333) and spread == pytest.approx(0)
-
-
 def _moving_patch(face_box, frames=16, step=12):
     """A textured 60 px square moving ``step`` px a frame over a plain wall, with a face box."""
     rng = np.random.default_rng(1)
