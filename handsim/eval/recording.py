@@ -24,6 +24,8 @@ from handsim.world.colour import skin_locus_mask
 #: Every this many frames is searched for the face (near where it was), every CROWD_EVERY-th
 #: of those over the whole frame for other faces. The cascade misses a face now and then
 #: (glasses, a turned head): a plate needs it in at least FACE_SHARE of the frames searched.
+#: It also sees a face in a door or a poster in a frame now and then: a second face counts
+#: once two whole-frame searches in a row find it (the second made at the next frame searched).
 FACE_EVERY, CROWD_EVERY, FACE_SHARE = 5, 4, 0.5
 #: Motion: a pixel whose grey level changed by more than this [DN] since the last frame moved.
 MOTION_DN = 18
@@ -42,7 +44,7 @@ class PlateCheck:
     frames: int
     searched: int
     with_face: int
-    with_faces: int  # frames searched whole with two faces or more
+    with_faces: int  # frames searched whole with two faces or more, as the last search was
     hand_frames: list[int]  # frames where a hand-sized skin blob moves away from the face
 
     def warnings(self) -> list[str]:
@@ -98,6 +100,7 @@ def check(frames: Iterable[np.ndarray]) -> PlateCheck:
     cascade = FaceCascade()
     face = None
     searched = with_face = with_faces = 0
+    seen_two = False  # the last whole-frame search found two faces: look again at the next
     hands: list[int] = []
     prev = None
     k = -1
@@ -108,8 +111,10 @@ def check(frames: Iterable[np.ndarray]) -> PlateCheck:
             searched += 1
             with_face += found is not None
             face = found if found is not None else face
-            if searched % CROWD_EVERY == 1:
-                with_faces += _separate(cascade.find_all(frame)) > 1
+            if searched % CROWD_EVERY == 1 or seen_two:
+                two = _separate(cascade.find_all(frame)) > 1
+                with_faces += two and seen_two
+                seen_two = two and not seen_two
         grey = cv2.cvtColor(frame, cv2.COLOR_RGB2GRAY)
         if prev is not None and face is not None and moving_hand(frame, grey, prev, face):
             hands.append(k)
