@@ -22,8 +22,10 @@ from handsim.render.labels import HAND
 from handsim.world.hand_geometry import FINGER_LENS, FINGER_WIDTHS, INDEX_CORNER, THUMB_WIDTH
 from handsim.world.rig import HandPose
 
-#: Shading multipliers (x/128) of a part's rim where it lies on another part, and of a crease.
-RIM_SHADE, CREASE_SHADE = 100, 108
+#: Shading multipliers (x/128) of a part's rim where it lies on another part, and of a crease:
+#: faint, as real ones are at a webcam's resolution (at 100 and 108 the lines alone made the
+#: palm's ``hand_grain`` read 1.8 DN against 0.8 without them; real video clips read 0.7-1.0).
+RIM_SHADE, CREASE_SHADE = 108, 116
 #: Rim and crease widths as shares of the hand's length [px].
 RIM_WIDTH, CREASE_WIDTH = 0.012, 0.01
 #: A distal phalanx flexed past this angle [rad] shows its nail to a palm-on camera.

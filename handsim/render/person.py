@@ -25,12 +25,18 @@ from handsim.world.scenario import Person
 FACE_HALF_W_RATIO = 0.34  # face width / face height
 
 #: Face skin's mid-scale unevenness (sigma [px], relative amplitude), and stubble (share of
-#: pixels, brightness kept). Calibrated on the shared webcam frames at 640 px width: a real
-#: face there has a Laplacian std of 41 and 23 corners per 1000 px (quality 0.01); the drawn
-#: face alone had 65 and 4.8, and has 68 and 8 with these (its eyes, brows and glasses dominate
-#: the Laplacian; the rest of the gap is JPEG blocking and hair the real frames have).
-FACE_UNEVENNESS = (2.0, 0.035)
-STUBBLE_DENSITY, STUBBLE_DARKEN = 0.2, 0.85
+#: pixels, brightness kept). Matched to real webcam faces by ``handtrack fidelity``'s
+#: ``face_grain`` (what a 1.5 px blur leaves in the face box's inner half): 1.05-1.16 DN on the
+#: real video clips, 4.1 on the JPEG frames. The drawn face read 7.7, nearly all of it its
+#: eyes, brows and stubble (0.8 without them): painted at full contrast and sharp, where a
+#: webcam sees soft shapes a little darker than the skin.
+FACE_UNEVENNESS = (2.0, 0.015)
+STUBBLE_DENSITY, STUBBLE_DARKEN = 0.2, 0.93
+#: Brows and eye whites as mixtures with the skin beside them (their share of hair colour and
+#: of white), the eye's opening (half-height, in face half-heights), and the lens's blur of
+#: the drawn head [px]: at 0.6 px and full contrast the face read 4.6 DN, at 0.9 px 3.9.
+BROW_OVER_SKIN, EYE_WHITE_OVER_SKIN, EYE_OPEN = 0.55, 0.6, 0.05
+FACE_LENS_SIGMA = 0.9
 RELIEF_STRENGTH = 0.7  # opacity of the folds' shadow at its darkest
 #: The clothes' fine weave (relative std): at webcam resolution real shirts are as flat at
 #: 8 px as the wall (see ``background.WALL_WEAVE``); at 0.05 a swaying shirt's grain also read
@@ -118,7 +124,7 @@ def draw_head(person: Person, tone: np.ndarray, s: float, light: np.ndarray,
     _structure(rgba, person, tone, a, b, at, rng)
     rgb = apply_shading(rgba[..., :3], face_alpha, light, sigma=0.45 * a, strength=0.35, scale=2)
     textures.apply(rgb, textures.fabric(h, w, rng, folds=0.25), label == CLOTHING)
-    rgb = cv2.GaussianBlur(rgb, (0, 0), 0.6)  # the lens: drawn edges are never sharper
+    rgb = cv2.GaussianBlur(rgb, (0, 0), FACE_LENS_SIGMA)  # the lens: drawn edges are soft
     # Skin detail after the lens blur, as on the hand; plus the face's own mid-scale unevenness.
     textures.apply(rgb, textures.skin_detail(max(h, w), rng)[:h, :w])
     uneven = 1 + FACE_UNEVENNESS[1] * textures.smooth_noise((h, w), FACE_UNEVENNESS[0], rng)
@@ -164,20 +170,24 @@ def _structure(rgba, person: Person, tone, a, b, at, rng) -> None:
 
 def _features(rgba, person: Person, tone, a, b, at, rng) -> None:
     """Eyes, brows, nose, mouth and glasses: the face's corners for a feature tracker."""
-    dark = np.asarray(person.hair_rgb, np.float64) * 0.9
+    skin_mid = skin.region(tone, "face")
+    dark = BROW_OVER_SKIN * np.asarray(person.hair_rgb, np.float64) * 0.9 \
+        + (1 - BROW_OVER_SKIN) * skin_mid
+    white = EYE_WHITE_OVER_SKIN * np.array([232.0, 226.0, 220.0]) \
+        + (1 - EYE_WHITE_OVER_SKIN) * skin.region(tone, "shadow")
     eye_y, eye_x = -0.08 * b, 0.42 * a
     for side in (-1, 1):
         cx = side * eye_x
         # Socket shadow, white, iris, pupil, glint, upper lid line.
         fill(rgba, None, at(ellipse_points(cx, eye_y - 0.02 * b, 0.34 * a, 0.12 * b)),
              skin.region(tone, "shadow") * 1.25, 0)
-        fill(rgba, None, at(ellipse_points(cx, eye_y, 0.24 * a, 0.065 * b)), (232, 226, 220), 0)
-        cv2.circle(rgba, tuple(fix(at([cx + side * 0.02 * a, eye_y]))), int(0.085 * b * 16),
-                   (*person.eye_rgb, 255), -1, cv2.LINE_AA, SHIFT)
-        cv2.circle(rgba, tuple(fix(at([cx + side * 0.02 * a, eye_y]))), int(0.04 * b * 16),
-                   (15, 12, 12, 255), -1, cv2.LINE_AA, SHIFT)
-        cv2.circle(rgba, tuple(fix(at([cx + side * 0.05 * a, eye_y - 0.025 * b]))),
-                   int(0.016 * b * 16), (245, 245, 245, 255), -1, cv2.LINE_AA, SHIFT)
+        fill(rgba, None, at(ellipse_points(cx, eye_y, 0.24 * a, EYE_OPEN * b)), white, 0)
+        # Iris and pupil as far as the lids leave them open; a small glint.
+        for r, colour in ((0.085, person.eye_rgb), (0.04, (15, 12, 12))):
+            fill(rgba, None, at(ellipse_points(cx + side * 0.02 * a, eye_y, r * b,
+                                               min(r, EYE_OPEN) * b)), colour, 0)
+        cv2.circle(rgba, tuple(fix(at([cx + side * 0.05 * a, eye_y - 0.015 * b]))),
+                   int(0.012 * b * 16), (220, 220, 220, 255), -1, cv2.LINE_AA, SHIFT)
         stroke(rgba, at(ellipse_points(cx, eye_y + 0.01 * b, 0.26 * a, 0.08 * b, n=16,
                                        t0=math.pi * 1.05, t1=math.pi * 1.95)), (40, 30, 28),
                max(1.5, 0.02 * b))

@@ -1,7 +1,7 @@
 """Procedural textures, made once per episode from the episode's ``rng``.
 
 Multiplicative textures are uint8 with 128 meaning 1.0 (so ``cv2.multiply(img, tex, scale=1/128)``
-applies them): skin (blotches, pores, redness), fabric (weave and folds), wood and cardboard.
+applies them): skin (blotches, redness), fabric (weave and folds), wood and cardboard.
 """
 
 from __future__ import annotations
@@ -9,11 +9,12 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-#: Skin detail: low-frequency blotches (sigma [px], relative amplitude) and pores. The pore
-#: amplitude is calibrated on the shared webcam frames: inside the hand (eroded 7 px) their
-#: Laplacian has a standard deviation of 45 grey levels; 0.03 gives 47 here (0.045 gave 57).
+#: Skin detail: low-frequency blotches (sigma [px], relative amplitude), and no pores: at a
+#: webcam's resolution, after its denoising and compression, skin has no fine grain of its own
+#: (``handtrack fidelity``'s ``hand_grain``: 0.71 and 1.03 DN on the real video clips, 3.2 on
+#: the JPEG frames, where it is block edges). Pores at 3 % made the simulated hand read 4.6 DN
+#: and seed its LK features all over its palm, where real hands have them at their outline.
 SKIN_BLOTCH = (6.0, 0.025)
-SKIN_PORE = (0.7, 0.03)
 SKIN_REDNESS = 0.012
 
 
@@ -29,12 +30,11 @@ def to_multiplier(m: np.ndarray) -> np.ndarray:
 
 
 def skin_detail(size: int, rng: np.random.Generator, colour: bool = True) -> np.ndarray:
-    """(size, size, 3) skin texture multiplier: blotches, pores and a redness variation.
+    """(size, size, 3) skin texture multiplier: blotches and a redness variation.
 
     With ``colour=False``, (size, size) luminance only: cheaper to apply every frame.
     """
-    luma = (1 + SKIN_BLOTCH[1] * smooth_noise((size, size), SKIN_BLOTCH[0], rng)
-            + SKIN_PORE[1] * smooth_noise((size, size), SKIN_PORE[0], rng))
+    luma = 1 + SKIN_BLOTCH[1] * smooth_noise((size, size), SKIN_BLOTCH[0], rng)
     if not colour:
         return to_multiplier(luma)
     red = SKIN_REDNESS * smooth_noise((size, size), 10.0, rng)
