@@ -7,14 +7,18 @@ Each figure is the median of ``--repeats`` runs of ``--steps`` steps (the machin
 noisy). Two processes use Gymnasium's async vector env (shared memory, no copy of the batch,
 one OpenCV thread per worker); a vector step counts as two env steps. Two independent processes
 (one OpenCV thread each, each stepping its own env, as ``handtrack bench --jobs 2`` runs) give
-the throughput without the vector env's own cost: their steps/s summed.
+the throughput without the vector env's own cost: their steps/s summed. The same scene without
+the arm and hand (``[scene] hand = false``), run in turn with the one-process runs, gives the
+floor the rest of a step (physics, room, noise, truth) sets, and so what the hand layer costs.
 With ``--plate`` the scenario runs over that plate (read and measured once per env, before the
 clock starts). With ``--json`` the last line is
-``{"steps_per_s": ..., "steps_per_s_2proc": ..., "steps_per_s_2indep": ...}``.
+``{"steps_per_s": ..., "steps_per_s_2proc": ..., "steps_per_s_2indep": ...,
+"steps_per_s_no_hand": ...}``.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import json
 import multiprocessing
@@ -92,12 +96,18 @@ def main() -> None:
     a = p.parse_args()
     try:
         scenario = args.over_plate(load_scenario(a.scenario), a)
-        one = [one_process(scenario, a.steps) for _ in range(a.repeats)]
+        bare = dataclasses.replace(scenario, scene=dataclasses.replace(scenario.scene,
+                                                                       hand=False))
+        one, no_hand = [], []
+        for _ in range(a.repeats):  # in turn: their ratio is measured in one machine state
+            one.append(one_process(scenario, a.steps))
+            no_hand.append(one_process(bare, a.steps))
     except HandsimError as exc:  # a bad scenario or plate: one line, before any worker starts
         p.exit(args.EXIT_USER_ERROR, f"{p.prog}: error: {exc}\n")
     two = [two_processes(scenario, a.steps) for _ in range(a.repeats)]
     indep = [independent(scenario, a.steps) for _ in range(a.repeats)]
     r1, r2, r3 = statistics.median(one), statistics.median(two), statistics.median(indep)
+    r0 = statistics.median(no_hand)
     over = f" over {a.plate}" if a.plate else ""
     print(f"scenario {a.scenario}{over}, {a.steps} steps x {a.repeats} runs, median")
     print(f"1 process : {r1:7.1f} steps/s  ({1000 / r1:.2f} ms/step)  runs: "
@@ -106,9 +116,12 @@ def main() -> None:
           + ", ".join(f"{v:.0f}" for v in two))
     print(f"2 independent: {r3:7.1f} steps/s  ({r3 / r1:.2f}x)  runs: "
           + ", ".join(f"{v:.0f}" for v in indep))
+    print(f"no hand   : {r0:7.1f} steps/s  (the arm and hand cost {1000 / r1 - 1000 / r0:.2f} "
+          "ms of a step)  runs: " + ", ".join(f"{v:.0f}" for v in no_hand))
     if a.json:
         print(json.dumps({"steps_per_s": round(r1, 1), "steps_per_s_2proc": round(r2, 1),
-                          "steps_per_s_2indep": round(r3, 1)}))
+                          "steps_per_s_2indep": round(r3, 1),
+                          "steps_per_s_no_hand": round(r0, 1)}))
 
 
 if __name__ == "__main__":
