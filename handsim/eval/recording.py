@@ -44,7 +44,7 @@ class PlateCheck:
     frames: int
     searched: int
     with_face: int
-    with_faces: int  # frames searched whole with two faces or more, as the last search was
+    with_faces: int  # whole-frame searches finding two faces or more, as the one before did
     hand_frames: list[int]  # frames where a hand-sized skin blob moves away from the face
 
     def warnings(self) -> list[str]:

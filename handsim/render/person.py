@@ -28,13 +28,14 @@ FACE_HALF_W_RATIO = 0.34  # face width / face height
 #: pixels, brightness kept). Matched to real webcam faces by ``handtrack fidelity``'s
 #: ``face_grain`` (what a 1.5 px blur leaves in the face box's inner half): 1.05-1.16 DN on the
 #: real video clips, 4.1 on the JPEG frames. The drawn face read 7.7, nearly all of it its
-#: eyes, brows and stubble (0.8 without them): painted at full contrast and sharp, where a
-#: webcam sees soft shapes a little darker than the skin.
+#: painted features (eyes, brows, nose, mouth) and stubble (0.8 without them): at full
+#: contrast and sharp, where a webcam sees soft shapes a little darker than the skin.
 FACE_UNEVENNESS = (2.0, 0.015)
 STUBBLE_DENSITY, STUBBLE_DARKEN = 0.2, 0.93
 #: Brows and eye whites as mixtures with the skin beside them (their share of hair colour and
 #: of white), the eye's opening (half-height, in face half-heights), and the lens's blur of
-#: the drawn head [px]: at 0.6 px and full contrast the face read 4.6 DN, at 0.9 px 3.9.
+#: the drawn head [px]: with brows and eyes so mixed, a blur of 0.6 px read 4.6 DN and 0.9 px
+#: 3.9 (3.8 in ``handtrack fidelity --suite quick``).
 BROW_OVER_SKIN, EYE_WHITE_OVER_SKIN, EYE_OPEN = 0.55, 0.6, 0.05
 FACE_LENS_SIGMA = 0.9
 RELIEF_STRENGTH = 0.7  # opacity of the folds' shadow at its darkest
