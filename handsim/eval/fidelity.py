@@ -17,7 +17,10 @@ the hand):
   chromaticity (mean and spread of r) in the inner half of each box; ``hand_grain``,
   ``face_grain``: the fine grain of its grey there [DN] (:func:`~.image_measures.grain`);
 - ``corners_hand``, ``corners_face``, ``corners_background``: ``goodFeaturesToTrack`` corners
-  (quality 0.01, 3 px apart) per 1000 px in each region;
+  (quality 0.01, 3 px apart) per 1000 px in each region; ``corners_around_hand``: their
+  density in a ring around the hand box (RING of its size each side) over that inside it,
+  away from the face: whether the hand stands out from what lies right behind it (where LK
+  loses a real hand's features, which stay on the background at its edge);
 - ``texture_flat``, ``texture_block_std``: the share of the frame's 8x8 grey
   blocks that are flat (spread under FLAT_DN) and the median block spread [DN]: how much fine
   grain walls and clothes show at the camera's resolution;
@@ -64,6 +67,7 @@ SPEED_BINS = (("slow", 0.0, 0.05), ("medium", 0.05, 0.15), ("fast", 0.15, np.inf
 FACE_OVERLAP = 0.1  # share of the hand box's area over the face box: a window "at the face"
 BOOTSTRAP, RNG_SEED = 200, 7
 LIGHT_RANGE, LIGHT_HAND_MARGIN = (30, 220), 0.5  # [DN]; share of the hand box's size
+RING = 0.25  # the ring around the hand box, each side, as a share of the box's size
 
 
 def _inner(box, shape) -> tuple[int, int, int, int] | None:
@@ -120,7 +124,7 @@ class ClipMeter:
             self._hand(frame, gray, hand_box, centre)
         self.prev_centre = centre
         self._region("face", frame, gray, _inner(face_box, frame.shape))
-        self._corners(gray, hb, _clip_box(face_box, frame.shape))
+        self._corners(gray, hb, _clip_box(face_box, frame.shape), at_face(hand_box, face_box))
         self.window.append((gray, hb, None if hand_box is None else hand_box[2],
                             at_face(hand_box, face_box)))
         self._survival()
@@ -171,21 +175,32 @@ class ClipMeter:
             crop = gray[inner[1]:inner[3], inner[0]:inner[2]]
             self._put("blur_px", blur_length(crop, motion / speed))
 
-    def _corners(self, gray, hb, fb) -> None:
+    def _corners(self, gray, hb, fb, hand_at_face: bool) -> None:
         found = cv2.goodFeaturesToTrack(gray, 5000, CORNER_QUALITY, CORNER_DISTANCE)
         pts = np.zeros((0, 2)) if found is None else found.reshape(-1, 2)
         taken = np.zeros(gray.shape, bool)
+        density = {}
         for name, b in (("corners_hand", hb), ("corners_face", fb)):
             if b is None:
                 continue
+            density[name] = _density(pts, b)
+            self._put(name, density[name])
             x0, y0, x1, y1 = b
-            inside = (pts[:, 0] >= x0) & (pts[:, 0] < x1) & (pts[:, 1] >= y0) & (pts[:, 1] < y1)
-            self._put(name, 1000 * inside.sum() / ((x1 - x0) * (y1 - y0)))
             taken[y0:y1, x0:x1] = True
         free = (~taken).sum()
         if free:
             xi, yi = pts[:, 0].astype(int), pts[:, 1].astype(int)
             self._put("corners_background", 1000 * (~taken[yi, xi]).sum() / free)
+        if hb is not None and not hand_at_face and density["corners_hand"] > 0:
+            x0, y0, x1, y1 = hb
+            gx, gy = RING * (x1 - x0), RING * (y1 - y0)
+            big = (int(max(x0 - gx, 0)), int(max(y0 - gy, 0)),
+                   int(min(x1 + gx, gray.shape[1])), int(min(y1 + gy, gray.shape[0])))
+            ring = (big[2] - big[0]) * (big[3] - big[1]) - (x1 - x0) * (y1 - y0)
+            if ring > 0:
+                around = _density(pts, big) * (big[2] - big[0]) * (big[3] - big[1]) \
+                    - density["corners_hand"] * (x1 - x0) * (y1 - y0)
+                self._put("corners_around_hand", around / ring / density["corners_hand"])
 
     def _survival(self) -> None:
         """Features seeded SEED_EVERY frames apart, followed to each horizon once it is here."""
@@ -221,6 +236,13 @@ class ClipMeter:
                 for name, lo, hi in SPEED_BINS:
                     if lo <= speed < hi:
                         self._put(f"survival_{step}_{name}{where}", float((alive & inside).mean()))
+
+
+def _density(pts: np.ndarray, box) -> float:
+    """Points (N, 2) per 1000 px inside ``box`` (x0, y0, x1, y1)."""
+    x0, y0, x1, y1 = box
+    inside = (pts[:, 0] >= x0) & (pts[:, 0] < x1) & (pts[:, 1] >= y0) & (pts[:, 1] < y1)
+    return 1000 * inside.sum() / ((x1 - x0) * (y1 - y0))
 
 
 def at_face(hand_box, face_box) -> bool:

@@ -121,3 +121,18 @@ def test_each_real_clip_s_own_value_is_kept_to_see_which_sets_the_range():
     stat = fd.compare(sim, real)["hand_r"]
     assert stat["by_clip"] == [0.4, None, 0.44]
     assert stat["low"] == 0.4 and stat["high"] == 0.44 and stat["inside"]
+
+
+def test_corners_around_the_hand_tell_a_plain_wall_from_a_busy_room():
+    rng = np.random.default_rng(5)
+    busy = cv2.GaussianBlur(rng.normal(128, 50, (480, 640)), (0, 0), 1.2).clip(0, 255)
+    hand = np.array([280, 200, 80, 80], float)
+    plain = np.full((480, 640), 90.0)
+    frames = []
+    for room in (plain, busy):
+        f = room.copy()
+        f[200:280, 280:360] = busy[:80, :80]  # the same textured hand before each
+        frames.append(np.repeat(f.astype(np.uint8)[..., None], 3, 2))
+    on_plain = fd.measure([(frames[0], hand, None)])["corners_around_hand"][0]
+    on_busy = fd.measure([(frames[1], hand, None)])["corners_around_hand"][0]
+    assert on_plain < 0.05 and 0.6 < on_busy < 1.6
