@@ -124,9 +124,9 @@ class ClipMeter:
             self._hand(frame, gray, hand_box, centre)
         self.prev_centre = centre
         self._region("face", frame, gray, _inner(face_box, frame.shape))
-        self._corners(gray, hb, _clip_box(face_box, frame.shape), at_face(hand_box, face_box))
-        self.window.append((gray, hb, None if hand_box is None else hand_box[2],
-                            at_face(hand_box, face_box)))
+        hand_at_face = at_face(hand_box, face_box)
+        self._corners(gray, hb, _clip_box(face_box, frame.shape), hand_at_face)
+        self.window.append((gray, hb, None if hand_box is None else hand_box[2], hand_at_face))
         self._survival()
         spread = block_spread(gray)
         self._put("texture_flat", float((spread < FLAT_DN).mean()))
@@ -179,28 +179,26 @@ class ClipMeter:
         found = cv2.goodFeaturesToTrack(gray, 5000, CORNER_QUALITY, CORNER_DISTANCE)
         pts = np.zeros((0, 2)) if found is None else found.reshape(-1, 2)
         taken = np.zeros(gray.shape, bool)
-        density = {}
         for name, b in (("corners_hand", hb), ("corners_face", fb)):
             if b is None:
                 continue
-            density[name] = _density(pts, b)
-            self._put(name, density[name])
+            self._put(name, 1000 * _count(pts, b) / _area(b))
             x0, y0, x1, y1 = b
             taken[y0:y1, x0:x1] = True
         free = (~taken).sum()
         if free:
             xi, yi = pts[:, 0].astype(int), pts[:, 1].astype(int)
             self._put("corners_background", 1000 * (~taken[yi, xi]).sum() / free)
-        if hb is not None and not hand_at_face and density["corners_hand"] > 0:
+        n_hand = 0 if hb is None or hand_at_face else _count(pts, hb)
+        if n_hand:
             x0, y0, x1, y1 = hb
             gx, gy = RING * (x1 - x0), RING * (y1 - y0)
             big = (int(max(x0 - gx, 0)), int(max(y0 - gy, 0)),
                    int(min(x1 + gx, gray.shape[1])), int(min(y1 + gy, gray.shape[0])))
-            ring = (big[2] - big[0]) * (big[3] - big[1]) - (x1 - x0) * (y1 - y0)
+            ring = _area(big) - _area(hb)
             if ring > 0:
-                around = _density(pts, big) * (big[2] - big[0]) * (big[3] - big[1]) \
-                    - density["corners_hand"] * (x1 - x0) * (y1 - y0)
-                self._put("corners_around_hand", around / ring / density["corners_hand"])
+                around = (_count(pts, big) - n_hand) / ring
+                self._put("corners_around_hand", around / (n_hand / _area(hb)))
 
     def _survival(self) -> None:
         """Features seeded SEED_EVERY frames apart, followed to each horizon once it is here."""
@@ -238,11 +236,15 @@ class ClipMeter:
                         self._put(f"survival_{step}_{name}{where}", float((alive & inside).mean()))
 
 
-def _density(pts: np.ndarray, box) -> float:
-    """Points (N, 2) per 1000 px inside ``box`` (x0, y0, x1, y1)."""
+def _count(pts: np.ndarray, box) -> int:
+    """How many points (N, 2) lie inside ``box`` (x0, y0, x1, y1)."""
     x0, y0, x1, y1 = box
-    inside = (pts[:, 0] >= x0) & (pts[:, 0] < x1) & (pts[:, 1] >= y0) & (pts[:, 1] < y1)
-    return 1000 * inside.sum() / ((x1 - x0) * (y1 - y0))
+    return int(((pts[:, 0] >= x0) & (pts[:, 0] < x1) & (pts[:, 1] >= y0) & (pts[:, 1] < y1)).sum())
+
+
+def _area(box) -> int:
+    x0, y0, x1, y1 = box
+    return (x1 - x0) * (y1 - y0)
 
 
 def at_face(hand_box, face_box) -> bool:

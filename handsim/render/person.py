@@ -171,9 +171,8 @@ def _structure(rgba, person: Person, tone, a, b, at, rng) -> None:
 
 def _features(rgba, person: Person, tone, a, b, at, rng) -> None:
     """Eyes, brows, nose, mouth and glasses: the face's corners for a feature tracker."""
-    skin_mid = skin.region(tone, "face")
     dark = BROW_OVER_SKIN * np.asarray(person.hair_rgb, np.float64) * 0.9 \
-        + (1 - BROW_OVER_SKIN) * skin_mid
+        + (1 - BROW_OVER_SKIN) * skin.region(tone, "face")
     white = EYE_WHITE_OVER_SKIN * np.array([232.0, 226.0, 220.0]) \
         + (1 - EYE_WHITE_OVER_SKIN) * skin.region(tone, "shadow")
     eye_y, eye_x = -0.08 * b, 0.42 * a

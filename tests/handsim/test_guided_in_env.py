@@ -25,7 +25,4 @@ def test_a_hand_half_out_of_the_top_edge_is_held_above_its_bare_forearm():
         obs, reward, _, _, info = env.step(np.array(r.centroid, np.float32))
         seen.append((reward, info["hand_visible_fraction"]))
     assert min(v for _, v in seen) < 0.35          # the hand did go mostly out of view
-    # While most of it is out of view, the output stays on it (elsewhere on this clip the
-    # output may fall between spread fingers for a frame: frame 32, since session 9's hand).
-    assert all(reward == 1.0 for reward, v in seen if v < 0.5)
-    assert sum(reward == 1.0 for reward, _ in seen) >= len(seen) - 1
+    assert all(reward == 1.0 for reward, _ in seen)
