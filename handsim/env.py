@@ -12,8 +12,8 @@ import numpy as np
 from gymnasium import spaces
 
 from handsim.errors import HandsimError
-from handsim.render import truth as gt
-from handsim.render.plate import Plate, load_plate
+from handsim.io.plate import Plate, load_plate
+from handsim.render import ground_truth as gt
 from handsim.render.renderer import Renderer
 from handsim.world.camera import FRAME_H, FRAME_W
 from handsim.world.sampling import sample_scenario
@@ -91,7 +91,7 @@ class HandTrackingEnv(gym.Env):
     - `reward`: `"mask"` (default) or `"hull"` (see Rewards).
     - `render_mode`: `None` or `"rgb_array"` (the frame with the ground truth and the last
       action drawn over it).
-    - `plate`: a measured :class:`handsim.render.plate.Plate` to draw over, in place of the
+    - `plate`: a measured :class:`handsim.io.plate.Plate` to draw over, in place of the
       scenario's own `scene.plate` (read once, at construction). Over a plate the still part
       of each frame is the real clip, labelled face in its face box and background elsewhere.
 

@@ -10,10 +10,15 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 #: Each layer and the layers it must never import.
 FORBIDDEN = {
-    "handsim.world": ("handsim.render", "handsim.eval", "handsim.env", "handsim.cli", "tracker"),
+    "handsim.world": ("handsim.io", "handsim.render", "handsim.eval", "handsim.env",
+                      "handsim.cli", "tracker"),
+    "handsim.io": ("handsim.render", "handsim.eval", "handsim.env", "handsim.cli", "tracker"),
     "handsim.render": ("handsim.eval", "handsim.env", "handsim.cli", "tracker"),
     "handsim.env": ("handsim.eval", "handsim.cli"),
     "handsim.eval": ("handsim.cli",),
+    "handsim.eval.formats": ("handsim.eval.scoring", "handsim.eval.bench", "handsim.eval.fidelity",
+                             "handsim.eval.live"),
+    "handsim.eval.scoring": ("handsim.eval.bench", "handsim.eval.fidelity", "handsim.eval.live"),
     "tracker": ("handsim",),
 }
 
@@ -89,6 +94,13 @@ def test_no_import_circles():
         if m not in state:
             visit(m, [m])
     assert not cycles, cycles
+
+
+def test_eval_holds_only_subpackages():
+    """``handsim.eval`` is cut along its concerns: no module sits directly in it."""
+    loose = sorted(p.name for p in (ROOT / "handsim" / "eval").glob("*.py")
+                   if p.name != "__init__.py")
+    assert loose == []
 
 
 def test_modules_stay_readable():

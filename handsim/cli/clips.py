@@ -7,12 +7,12 @@ from pathlib import Path
 
 from handsim.cli import args as a
 from handsim.errors import HandsimError
-from handsim.eval import outputs
+from handsim.eval.formats import outputs
 
 
 def render(ns: argparse.Namespace) -> int:
     from handsim.env import HandTrackingEnv
-    from handsim.eval.clip import render_clip
+    from handsim.eval.formats.clip_writer import render_clip
 
     outs = {"--out": outputs.output_file("--out", ns.out, (".mp4",)),
             "--truth": outputs.output_file("--truth", ns.truth, (".csv",)),
@@ -51,10 +51,10 @@ def list_scenarios(ns: argparse.Namespace) -> int:
 def fidelity(ns: argparse.Namespace) -> int:
     import json
 
-    from handsim.eval import fidelity as fd
-    from handsim.eval import fidelity_clips as fc
-    from handsim.eval import fidelity_report as fr
-    from handsim.eval.bench import load_suite
+    from handsim.eval.bench.runner import load_suite
+    from handsim.eval.fidelity import clips as fc
+    from handsim.eval.fidelity import meter as fd
+    from handsim.eval.fidelity import summary as fr
     from tracker.live.sources import SourceError
 
     real_dir = Path(ns.real)
@@ -103,7 +103,7 @@ def fidelity(ns: argparse.Namespace) -> int:
 def anatomy(ns: argparse.Namespace) -> int:
     import json
 
-    from handsim.eval import anatomy as an
+    from handsim.eval.fidelity import proportions as an
     from handsim.world.anatomy import rig_ratios
 
     files = [Path(f) for f in ns.landmarks]
@@ -128,7 +128,7 @@ def anatomy(ns: argparse.Namespace) -> int:
 def postures(ns: argparse.Namespace) -> int:
     import cv2
 
-    from handsim.eval.postures import posture_tiles, sheet
+    from handsim.eval.fidelity.posture_sheet import posture_tiles, sheet
     from handsim.world.scenario import load_scenario
 
     out = outputs.output_file("--out", ns.out, (".png",))

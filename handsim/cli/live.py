@@ -8,7 +8,7 @@ from pathlib import Path
 
 from handsim.cli import args as a
 from handsim.errors import HandsimError
-from handsim.eval import outputs
+from handsim.eval.formats import outputs
 
 SCORE_KEYS = ("sequence", "tracker", "criterion", "frames", "start", "tracked_frames",
               "judged_frames", "on_hand_fraction", "precision_20px", "mean_center_error_px",
@@ -65,8 +65,8 @@ def _augmented(ns: argparse.Namespace, outs: dict, params: dict, view) -> int:
     """``track --augment``: the scenario's hand over the source, scored against exact truth."""
     import cv2
 
-    from handsim.eval.augment import augment
-    from handsim.eval.clip import open_video
+    from handsim.eval.formats.clip_writer import open_video
+    from handsim.eval.live.augment import augment
     from handsim.world.scenario import load_scenario
     from tracker.live.sources import open_source
 
@@ -108,7 +108,7 @@ def _augmented(ns: argparse.Namespace, outs: dict, params: dict, view) -> int:
 
 
 def score(ns: argparse.Namespace) -> int:
-    from handsim.eval.clip_score import score_clip
+    from handsim.eval.scoring.clip_score import score_clip
 
     params = a.tracker_params(ns.params, [ns.tracker], single=True).get(ns.tracker, {})
     run = score_clip(ns.video, Path(ns.truth), ns.tracker,
@@ -124,7 +124,7 @@ def score(ns: argparse.Namespace) -> int:
 def record_plate(ns: argparse.Namespace) -> int:
     import sys
 
-    from handsim.eval import recording
+    from handsim.eval.live import recording
     from tracker.live.sources import SourceError, open_source
 
     out = outputs.empty_folder("--out", ns.out)

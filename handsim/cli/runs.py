@@ -10,7 +10,7 @@ from pathlib import Path
 
 from handsim.cli import args as a
 from handsim.errors import HandsimError
-from handsim.eval import outputs
+from handsim.eval.formats import outputs
 
 
 def _suite_over_plate(ns: argparse.Namespace):
@@ -18,7 +18,7 @@ def _suite_over_plate(ns: argparse.Namespace):
     (named ``SUITE over PLATE``, so that its results are another run's)."""
     if a.plate_path(ns) is None:
         return ns.suite, ns.suite
-    from handsim.eval.bench import load_suite
+    from handsim.eval.bench.runner import load_suite
 
     scenarios = [a.over_plate(s, ns) for s in load_suite(ns.suite)[1]]
     frames = "" if ns.plate_frames is None else "[{}:{}]".format(*ns.plate_frames)
@@ -26,7 +26,7 @@ def _suite_over_plate(ns: argparse.Namespace):
 
 
 def _suite_frames(suite) -> int:
-    from handsim.eval.bench import load_suite
+    from handsim.eval.bench.runner import load_suite
 
     return sum(s.frames for s in load_suite(suite)[1])
 
@@ -43,7 +43,7 @@ def _run_folder(ns: argparse.Namespace, extra_inputs: dict | None = None) -> Pat
 
 
 def _run_kwargs(ns: argparse.Namespace) -> dict:
-    from handsim.eval import executors
+    from handsim.eval.bench import executors
 
     executors.check(ns.executor, ns.address)
     return {"seeds": ns.seeds, "criterion": ns.criterion, "executor": ns.executor,
@@ -63,8 +63,8 @@ def _say_failures(results: dict) -> None:
 
 
 def bench(ns: argparse.Namespace) -> int:
-    from handsim.eval import gate, report, results
-    from handsim.eval.bench import bench
+    from handsim.eval.bench import gate, results, tables
+    from handsim.eval.bench.runner import bench
 
     trackers = a.tracker_list(ns.trackers)
     params = a.tracker_params(ns.params, trackers)
@@ -83,11 +83,11 @@ def bench(ns: argparse.Namespace) -> int:
         res = bench(suite, trackers, ns.jobs, out, ns.resume, params, progress=bar.update,
                     force=ns.force, name=label, **run_kwargs)
     elapsed = time.perf_counter() - start
-    for name, plot in ((results.TABLE2_PNG, report.plot_table2),
-                       (results.PRECISION_PNG, report.plot_precision)):
+    for name, plot in ((results.TABLE2_PNG, tables.plot_table2),
+                       (results.PRECISION_PNG, tables.plot_precision)):
         with outputs.atomic(out / name) as tmp:
             plot(res, tmp)
-    print(report.table2(res))
+    print(tables.table2(res))
     print(f"\n{len(res['runs'])} runs on {len(res['sequences'])} sequences in {elapsed:.1f} s; "
           f"wrote {out / results.RESULTS}, {out / results.TABLE2_PNG}, "
           f"{out / results.PRECISION_PNG}" + (f", {junit}" if junit else ""))
@@ -103,9 +103,9 @@ def bench(ns: argparse.Namespace) -> int:
 
 
 def sweep(ns: argparse.Namespace) -> int:
-    from handsim.eval import report
-    from handsim.eval.bench import bench
-    from handsim.eval.sequence import check_trackers
+    from handsim.eval.bench import tables
+    from handsim.eval.bench.runner import bench
+    from handsim.eval.scoring.sequence import check_trackers
 
     values = [a.value(v.strip()) for v in ns.values.split(",") if v.strip()]
     if not values:
@@ -125,20 +125,20 @@ def sweep(ns: argparse.Namespace) -> int:
             sub = out / f"sweep_{ns.tracker.replace(':', '.')}_{ns.param}_{v}"
             by_value.append(bench(ns.suite, [ns.tracker], ns.jobs, sub, ns.resume, p,
                                   progress=bar.update, force=ns.force, **run_kwargs))
-    table, fig3 = report.figure3(ns.tracker, ns.param, values, by_value)
+    table, fig3 = tables.figure3(ns.tracker, ns.param, values, by_value)
     with outputs.atomic(out / "figure3.json") as tmp:
         tmp.write_text(json.dumps({"tracker": ns.tracker, "param": ns.param,
                                    "suite": ns.suite, **fig3}, indent=1))
     with outputs.atomic(out / "figure3.png") as tmp:
-        report.plot_figure3(ns.param, fig3, tmp)
+        tables.plot_figure3(ns.param, fig3, tmp)
     print(table)
     print(f"\nwrote {out / 'figure3.png'}, {out / 'figure3.json'}")
     return 0
 
 
 def stress(ns: argparse.Namespace) -> int:
-    from handsim.eval import stress as st
-    from handsim.eval.bench import bench
+    from handsim.eval.bench import stress as st
+    from handsim.eval.bench.runner import bench
     from handsim.world.scenario import load_scenario
 
     trackers = a.tracker_list(ns.trackers)

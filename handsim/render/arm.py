@@ -19,10 +19,10 @@ from handsim.render import skin, textures
 from handsim.render.blur import BLUR_MIN_PX, composite_clipped, motion_blur
 from handsim.render.details import SKIN_TILE, palm_lines, skin_texture
 from handsim.render.fixed import SHIFT, fix
-from handsim.render.hand import Canvases, draw_hand
+from handsim.render.hand_parts import Canvases, draw_hand
 from handsim.render.labels import ARM_SKIN, CLOTHING
 from handsim.render.shading import cast_shadow, shade8, shade_inside
-from handsim.world.hand_geometry import FINGER_WIDTHS, FOREARM_WIDTHS
+from handsim.world.hand_dimensions import FINGER_WIDTHS, FOREARM_WIDTHS
 from handsim.world.rig import HandPose
 from handsim.world.scene import Scene
 

@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 from handsim.world.camera import Camera
-from handsim.world.hand_geometry import PALM_LEN
+from handsim.world.hand_dimensions import PALM_LEN
 from handsim.world.rig import HandPose
 
 #: Palm creases (heart, head and life lines) in palm lengths (along, across toward the thumb),

@@ -6,7 +6,7 @@ by the picture's gains (the room's light as the camera's exposure, gain and whit
 :mod:`handsim.world.exposure`) and gets sensor noise, more of it the higher the camera's gain
 (:mod:`~handsim.render.sensor`).
 
-Over a plate (:mod:`~handsim.render.plate`) the still layers are the plate's frame, which keeps
+Over a plate (:mod:`~handsim.io.plate`) the still layers are the plate's frame, which keeps
 its own camera's exposure, noise and compression: the arm and hand take the plate's exposure
 and white balance near the face, then its noise level and the scenario's compression, on their
 own pixels only. The scenario's lighting timeline does not apply: the plate's light is real.
@@ -19,10 +19,10 @@ import math
 import cv2
 import numpy as np
 
+from handsim.io.plate import Plate
 from handsim.render import sensor, skin
 from handsim.render.arm import ArmLayer, LayerTruth
 from handsim.render.labels import FACE_SKIN
-from handsim.render.plate import Plate
 from handsim.render.static import StaticLayers
 from handsim.world.scene import Scene
 
@@ -123,7 +123,7 @@ class Renderer:
         return self.static.labels(head_offset, x0, y0, x1, y1)
 
     def label_image(self, truth: LayerTruth) -> np.ndarray:
-        """(H, W) uint8 labels of the whole frame (see :mod:`handsim.render.truth`)."""
+        """(H, W) uint8 labels of the whole frame (see :mod:`handsim.render.ground_truth`)."""
         label = self.background_crop(truth.head_offset, 0, 0, self.width, self.height)
         ox, oy = truth.origin
         h, w = truth.label.shape

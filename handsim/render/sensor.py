@@ -22,11 +22,6 @@ NOISE_BLUR_SIGMA, NOISE_CHANNEL_MIX = 0.6, 0.35
 #: the pipeline flattens them. ``sigma`` is the curve's value at mid grey in one channel.
 READ_VAR, SHOT_VAR, KNEE = 0.13, 0.009, 100.0
 MID_GREY = 128.0
-#: Measuring noise: temporal change in still (mean change under STILL_DN, std under
-#: NOISE_MAX_DN), flat (spatial spread under FLAT_DN) blocks, by grey level.
-NOISE_BLOCK, STILL_DN, NOISE_MAX_DN = 8, 0.5, 6.0
-FLAT_DN = 4.0
-NOISE_BINS = (("dark", 0, 80), ("mid", 80, 160), ("bright", 160, 256))
 #: Fixed point: the tile holds |noise| x TILE_ONE for unit sigma, the sigma map SIGMA_ONE x DN.
 TILE_ONE, SIGMA_ONE = 32.0, 8.0
 
@@ -122,32 +117,3 @@ def jpeg(frame: np.ndarray, quality: int) -> np.ndarray:
     ok, buf = cv2.imencode(".jpg", cv2.cvtColor(frame, cv2.COLOR_RGB2BGR),
                            [cv2.IMWRITE_JPEG_QUALITY, int(quality)])
     return cv2.cvtColor(cv2.imdecode(buf, cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB)
-
-
-def _blocks(gray: np.ndarray) -> np.ndarray:
-    """``gray``'s whole NOISE_BLOCK x NOISE_BLOCK blocks as float32 (rows, b, cols, b)."""
-    b = NOISE_BLOCK
-    h, w = (gray.shape[0] // b) * b, (gray.shape[1] // b) * b
-    return gray[:h, :w].astype(np.float32).reshape(h // b, b, w // b, b)
-
-
-def block_spread(gray: np.ndarray) -> np.ndarray:
-    """(rows, cols) grey-level std [DN] of each whole block of ``gray``: under FLAT_DN, flat."""
-    return _blocks(gray).std(axis=(1, 3))
-
-
-def temporal_noise(before: np.ndarray, after: np.ndarray) -> dict[str, float]:
-    """Median temporal noise [DN] of the still blocks of two grey frames, by grey level."""
-    blocks = _blocks(before)
-    d = _blocks(after) - blocks
-    level = blocks.mean(axis=(1, 3))
-    std = d.std(axis=(1, 3)) / np.sqrt(2.0)
-    # Still and flat: a textured block that shifts a little would read its texture as noise.
-    still = ((np.abs(d.mean(axis=(1, 3))) < STILL_DN) & (std < NOISE_MAX_DN)
-             & (blocks.std(axis=(1, 3)) < FLAT_DN))
-    out = {}
-    for name, lo, hi in NOISE_BINS:
-        sel = still & (level >= lo) & (level < hi)
-        if sel.any():
-            out[name] = float(np.median(std[sel]))
-    return out

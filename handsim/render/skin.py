@@ -9,23 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from handsim.world.colour import SKIN_LOCUS_G, SKIN_LOCUS_R, chromaticity
+from handsim.world.colour import REGION_TINT, SKIN_LOCUS_G, SKIN_LOCUS_R, chromaticity
 
 #: Per-episode tone variation: relative luminance and chromaticity shift (1 sigma).
 TONE_LUMA_SIGMA, TONE_CHROMA_SIGMA = 0.04, 0.006
-#: Region multipliers on the base tone (R, G, B), from photographs of hands and faces, with the
-#: red balance matched to real webcam clips (``handtrack fidelity``: real hands' chromaticity r
-#: 0.404-0.436, faces' 0.331-0.413, so a face reads less red than the hand beside it).
-REGION_TINT = {
-    "palm": (1.04, 1.02, 1.03),  # lighter than the back
-    "back": (0.98, 1.0, 1.01),
-    "forearm": (0.96, 0.96, 0.95),
-    "face": (0.91, 0.99, 1.06),
-    "cheek": (0.98, 0.94, 0.96),
-    "tip": (1.03, 0.97, 0.97),  # fingertip pads, redder than the palm
-    "nail": (1.08, 1.04, 1.06),
-    "shadow": (0.62, 0.56, 0.55),
-}
 
 
 def draw_tone(base_rgb: tuple[int, int, int], rng: np.random.Generator) -> np.ndarray:

@@ -1,8 +1,8 @@
 """Hand proportions as ratios of 21 keypoints, the measure the rig is built to.
 
 The same functions measure real hands (landmarks from an outside detector,
-:mod:`handsim.eval.anatomy`) and the rig (its keypoints in the open posture), so the two are
-compared on one scale. Lengths are divided by the palm length (wrist to middle-finger MCP,
+:mod:`handsim.eval.fidelity.proportions`) and the rig (its keypoints in the open posture), so the
+two are compared on one scale. Lengths are divided by the palm length (wrist to middle-finger MCP,
 keypoints 0 and 9) and positions are given in the palm's frame: ``along`` the wrist->middle-MCP
 axis and ``across`` it toward the thumb, both in palm lengths. Angles are in degrees, positive
 toward the thumb. The measured values ship in ``anatomy.toml`` beside this module.
@@ -75,7 +75,8 @@ def ratios(kp: np.ndarray) -> dict[str, float]:
 
 def measured() -> dict[str, dict[str, float]]:
     """The real hands' proportions shipped with the package: per ratio ``median``, ``q25``,
-    ``q75`` and ``n`` (frames), measured from open hands by :mod:`handsim.eval.anatomy`."""
+    ``q75`` and ``n`` (frames), measured from open hands by
+    :mod:`handsim.eval.fidelity.proportions`."""
     text = resources.files("handsim.world").joinpath("anatomy.toml").read_text()
     return tomllib.loads(text)["ratios"]
 
@@ -93,7 +94,7 @@ def rig_keypoints(posture: str = "open") -> np.ndarray:
 def rig_ratios(posture: str = "open") -> dict[str, float]:
     """The rig's proportions in ``posture`` (held still), on the same scale as :func:`ratios`,
     with its proximal phalanges' widths."""
-    from handsim.world.hand_geometry import FINGER_WIDTHS
+    from handsim.world.hand_dimensions import FINGER_WIDTHS
 
     kp = rig_keypoints(posture)
     out = ratios(kp)

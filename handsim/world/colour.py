@@ -16,6 +16,19 @@ SKIN_LOCUS_G = (0.27, 0.37)
 #: The camera's white balance is set for this temperature [K] and corrects only part of any
 #: departure from it, as webcam auto white balance does.
 WHITE_POINT_K, AWB_STRENGTH = 5500.0, 0.6
+#: Region multipliers on the base tone (R, G, B), from photographs of hands and faces, with the
+#: red balance matched to real webcam clips (``handtrack fidelity``: real hands' chromaticity r
+#: 0.404-0.436, faces' 0.331-0.413, so a face reads less red than the hand beside it).
+REGION_TINT = {
+    "palm": (1.04, 1.02, 1.03),  # lighter than the back
+    "back": (0.98, 1.0, 1.01),
+    "forearm": (0.96, 0.96, 0.95),
+    "face": (0.91, 0.99, 1.06),
+    "cheek": (0.98, 0.94, 0.96),
+    "tip": (1.03, 0.97, 0.97),  # fingertip pads, redder than the palm
+    "nail": (1.08, 1.04, 1.06),
+    "shadow": (0.62, 0.56, 0.55),
+}
 
 
 def chromaticity(rgb: np.ndarray) -> np.ndarray:

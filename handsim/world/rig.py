@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 import pymunk
 
-from handsim.world.hand_geometry import (
+from handsim.world.hand_dimensions import (
     FINGER_LENS,
     FINGER_WIDTHS,
     FOREARM,

@@ -16,9 +16,9 @@ from handsim.world import trajectory
 from handsim.world.body import RIGHT_ARM_PIVOT_M, RIGHT_SHOULDER_M
 from handsim.world.camera import Camera
 from handsim.world.exposure import auto_exposure, white_balance
-from handsim.world.hand_geometry import FOREARM, UPPER_ARM
+from handsim.world.hand_dimensions import FOREARM, UPPER_ARM
 from handsim.world.lighting import LightingTimeline
-from handsim.world.plate import HAND_PER_FACE_BOX, PlateTrack, plate_index, seated_shoulder
+from handsim.world.plate_track import HAND_PER_FACE_BOX, PlateTrack, plate_index, seated_shoulder
 from handsim.world.posture import POSTURES
 from handsim.world.rig import HandPose, Rig
 from handsim.world.scenario import Scenario
@@ -53,7 +53,7 @@ def make_layout(scenario: Scenario, camera: Camera, rng: np.random.Generator,
                 plate: PlateTrack | None = None) -> Layout:
     """Where the face sits and how big things are: drawn at rest with some jitter, or, over a
     plate, where the plate's face is, with the depths that make the hand as long as the face's
-    box is high (:data:`~handsim.world.plate.HAND_PER_FACE_BOX`)."""
+    box is high (:data:`~handsim.world.plate_track.HAND_PER_FACE_BOX`)."""
     d_body = scenario.scene.distance_m
     d_hand = d_body - scenario.scene.hand_forward_m
     face = (camera.width * FACE_X_FRACTION + rng.uniform(-1, 1) * FACE_X_JITTER_PX,

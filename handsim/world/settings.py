@@ -70,7 +70,7 @@ class SceneConfig:
     hand_forward_m: float = field(default=0.10, metadata=bounded(0.0, 0.35))  # hand before face
     hand: bool = True  # false: the scene without the arm and hand (a synthetic plate)
     #: A real clip (video or frame folder) in place of everything drawn but the arm and hand;
-    #: see :mod:`handsim.render.plate`. Coordinates below are in the plate fitted to 640x480.
+    #: see :mod:`handsim.io.plate`. Coordinates below are in the plate fitted to 640x480.
     plate: str | None = None
     plate_frames: tuple[int, int] | None = field(default=None,
                                                  metadata=bounded(0, 10**7, ordered=True))

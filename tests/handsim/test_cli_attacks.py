@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from handsim.cli import main
-from handsim.eval.masks import save_masks
+from handsim.eval.formats.masks import save_masks
 
 TINY = """frames = {frames}
 seed = 3

@@ -11,7 +11,7 @@ import cv2
 import pytest
 
 from handsim.cli import main
-from handsim.eval.augment import HEADER
+from handsim.eval.live.augment import HEADER
 from tests.conftest import write_plate
 
 

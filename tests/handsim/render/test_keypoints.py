@@ -9,8 +9,8 @@ import numpy as np
 from handsim.cli import main
 from handsim.env import HandTrackingEnv
 from handsim.render.arm import LayerTruth
-from handsim.render.hand import PALM_PART, finger_part, thumb_part
-from handsim.render.truth import keypoint_visibility
+from handsim.render.ground_truth import keypoint_visibility
+from handsim.render.hand_parts import PALM_PART, finger_part, thumb_part
 
 
 def _roll(scenario, seed, frames=120):
@@ -80,8 +80,8 @@ def test_render_writes_the_keypoints_csv(tmp_path, short):
 
 
 def test_phalanges_are_painted_farthest_first():
-    from handsim.render.hand import depth_order
-    from handsim.world.hand_geometry import FINGER_LENS
+    from handsim.render.hand_parts import depth_order
+    from handsim.world.hand_dimensions import FINGER_LENS
 
     straight = np.radians([4.0, 10.0, 14.0])  # accumulated flexions
     assert list(depth_order(straight, FINGER_LENS[1])) == [0, 1, 2]

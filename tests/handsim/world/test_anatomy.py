@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from handsim.cli import main
-from handsim.eval import anatomy as ea
+from handsim.eval.fidelity import proportions as ea
 from handsim.world import anatomy
 
 _keypoints = anatomy.rig_keypoints

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from handsim.world.plate import PlateTrack, plate_index, seated_shoulder, smooth_faces
+from handsim.world.plate_track import PlateTrack, plate_index, seated_shoulder, smooth_faces
 from handsim.world.scenario import load_scenario
 
 

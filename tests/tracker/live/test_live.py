@@ -121,8 +121,8 @@ def test_sigint_leaves_a_complete_csv(rendered, tmp_path, interruptible):
 
 
 def test_scoring_a_rendered_clip_matches_the_bench(rendered):
-    from handsim.eval.clip_score import score_clip
-    from handsim.eval.sequence import run_sequence
+    from handsim.eval.scoring.clip_score import score_clip
+    from handsim.eval.scoring.sequence import run_sequence
 
     bench = {r["tracker"]: r for r in run_sequence(str(rendered / "s.toml"), ["htfoa", "fof"])}
     for name in ("htfoa", "fof"):

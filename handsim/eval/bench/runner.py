@@ -1,0 +1,175 @@
+"""The bench: every tracker on every sequence x seed of a suite, scored, in parallel, resumable.
+
+A sequence is rendered once per seed and all requested trackers run on its frames in lockstep
+(the simulator costs more than a tracker), so the unit of work is a sequence x seed; its runs
+are written to ``results.json`` as soon as it finishes, atomically, and ``resume`` skips the
+runs already there. Scores depend only on the scenario files, the seeds and the trackers'
+parameters, never on the number of processes or the executor
+(:mod:`~handsim.eval.bench.executors`); ``ms_per_frame`` is a measurement and varies.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+
+from handsim.errors import HandsimError
+from handsim.eval.bench import executors, paper, results
+from handsim.eval.bench.results import RESULTS
+from handsim.eval.formats.outputs import atomic
+from handsim.eval.scoring import stats
+from handsim.eval.scoring.sequence import DEFAULT_CRITERION, check_trackers, run_sequence
+from handsim.render.ground_truth import CRITERIA
+from handsim.world.scenario import MAX_SEED, SUITES, Scenario, load_scenario, scenario_names
+from tracker.registry import BENCH
+
+
+def suite_scenarios(suite: str) -> list[str]:
+    """Scenario names of a shipped suite, or the .toml files of a folder (or one file)."""
+    if suite in SUITES:
+        return scenario_names(suite)
+    path = Path(suite)
+    if path.is_dir():
+        files = sorted(str(p) for p in path.glob("*.toml"))
+        if not files:
+            raise HandsimError(f"suite folder {suite!r} holds no .toml scenario files")
+        return files
+    if path.suffix == ".toml" and path.is_file():
+        return [str(path)]
+    raise HandsimError(f"unknown suite {suite!r}: use quick, table1, extra, or a folder of "
+                       ".toml scenario files")
+
+
+def load_suite(suite: str | Sequence[Scenario]) -> tuple[list, list[Scenario]]:
+    """The suite's scenario specs and scenarios (a name, folder or file, or the scenarios
+    themselves); two with one name would collide in results."""
+    if isinstance(suite, str):
+        names = suite_scenarios(suite)
+        scenarios = [load_scenario(n) for n in names]
+    else:
+        names = scenarios = list(suite)
+    first: dict[str, str] = {}
+    for spec, s in zip(names, scenarios, strict=True):
+        if s.name in first:
+            raise HandsimError(f"{first[s.name]} and {spec} are both named {s.name!r}; give each "
+                               "scenario its own name (the name key, or the file name)")
+        first[s.name] = str(spec) if isinstance(spec, str) else s.name
+    return names, scenarios
+
+
+def sequence_entries(scenarios: Sequence[Scenario], seeds: int = 1) -> list[dict]:
+    """What the results say of each sequence: name, type, frames, and the seeds it runs with
+    (the scenario's seed, then the next ``seeds - 1``)."""
+    if seeds < 1:
+        raise HandsimError(f"--seeds must be a whole number >= 1, got {seeds}")
+    return [{"name": s.name, "type": s.type, "frames": s.frames,
+             "seeds": [(s.seed + k) % (MAX_SEED + 1) for k in range(seeds)]} for s in scenarios]
+
+
+def run_job(job: tuple) -> list[dict]:
+    """One unit of work: a sequence x seed, every tracker in lockstep (picklable for workers)."""
+    spec, seed, trackers, params, criterion = job
+    return run_sequence(spec, trackers, params, seed, criterion)
+
+
+def assemble(suite: str, trackers: Sequence[str], sequences: list[dict], runs: list[dict],
+             params: Mapping[str, dict] | None = None,
+             criterion: str = DEFAULT_CRITERION) -> dict:
+    """The results document: runs in a fixed order, per-type sums of Table 2 (each sequence's
+    mean over its seeds) and their 95 % intervals (:mod:`handsim.eval.scoring.stats`)."""
+    order = {s["name"]: i for i, s in enumerate(sequences)}
+    rank = {t: i for i, t in enumerate(trackers)}
+    runs = sorted(runs, key=lambda r: (order[r["sequence"]], r.get("seed") or 0,
+                                       rank[r["tracker"]]))
+    types = sorted({s["type"] for s in sequences})
+    by_type = {t: {ty: 0.0 for ty in types} for t in trackers}
+    episodes: dict[tuple[str, str], list[int]] = {}  # (tracker, sequence): tracked per seed
+    for r in runs:
+        episodes.setdefault((r["tracker"], r["sequence"]), []).append(r["tracked_frames"])
+    kind = {s["name"]: s["type"] for s in sequences}
+    for (t, name), got in episodes.items():
+        by_type[t][kind[name]] += sum(got) / len(got)
+    by_type = {t: {ty: _number(v) for ty, v in row.items()} for t, row in by_type.items()}
+    frames = {ty: sum(s["frames"] for s in sequences if s["type"] == ty) for ty in types}
+    return {
+        "schema_version": results.SCHEMA_VERSION,
+        "run": results.identity(suite, trackers, params or {}, sequences, criterion),
+        "suite": suite,
+        "criterion": criterion,
+        "trackers": list(trackers),
+        "params": {t: dict((params or {}).get(t, {})) for t in trackers},
+        "sequences": sequences,
+        "frames_by_type": frames,
+        "runs": runs,
+        "by_type": by_type,
+        "intervals": {t: stats.shares(runs, sequences, t) for t in trackers},
+        "paper": {"table1_frames": paper.FRAMES, "table2": paper.TABLE2,
+                  "ms_per_frame": paper.MS_PER_FRAME},
+    }
+
+
+def _number(v: float) -> int | float:
+    return int(v) if float(v).is_integer() else round(v, 1)
+
+
+def write_json(path: Path, data: dict) -> None:
+    """Write atomically: an interrupted write leaves the previous file whole."""
+    with atomic(path) as tmp:
+        tmp.write_text(json.dumps(data, indent=1))
+
+
+def bench(suite: str | Sequence[Scenario] = "quick",
+          trackers: Sequence[str] = BENCH,
+          jobs: int | None = None, out: Path = Path("results"), resume: bool = False,
+          params: Mapping[str, dict] | None = None,
+          progress: Callable[[int], None] | None = None, force: bool = False, seeds: int = 1,
+          criterion: str = DEFAULT_CRITERION, executor: str = "local",
+          address: str | None = None, name: str | None = None) -> dict:
+    """Run the bench, writing ``out/results.json`` as sequences finish; returns the results.
+
+    ``suite`` is a suite name, folder or file, or a list of scenarios (then ``name`` names
+    it). An ``out`` holding another run's results is refused unless ``force`` (which replaces
+    them); ``resume`` keeps the runs already saved for this very run. Every scenario runs with
+    ``seeds`` seeds; ``criterion`` (``hull`` or ``mask``) is the one the tables show (runs keep
+    both).
+    """
+    if criterion not in CRITERIA:
+        raise HandsimError(f"--criterion must be one of {', '.join(CRITERIA)}, got {criterion!r}")
+    executors.check(executor, address)  # before any file is written
+    trackers = list(trackers)
+    check_trackers(trackers, params)
+    label = suite if isinstance(suite, str) else (name or "scenarios")
+    specs, scenarios = load_suite(suite)
+    sequences = sequence_entries(scenarios, seeds)
+    path = out / RESULTS
+    run = results.identity(label, trackers, params or {}, sequences, criterion)
+    runs = results.previous_runs(path, run, resume, force)
+    out.mkdir(parents=True, exist_ok=True)
+    if force:  # the replaced run's pictures must not stand beside the new results
+        for stale in (RESULTS, *results.PICTURES):
+            (out / stale).unlink(missing_ok=True)
+    done = {(r["sequence"], r.get("seed"), r["tracker"]) for r in runs}
+    todo = []
+    for spec, s, entry in zip(specs, scenarios, sequences, strict=True):
+        for seed in entry["seeds"]:
+            missing = [t for t in trackers if (s.name, seed, t) not in done]
+            if missing:
+                todo.append((spec, seed, missing, params, criterion))
+            elif progress:
+                progress(s.frames)
+    frames_of = {_key(spec): s.frames for spec, s in zip(specs, scenarios, strict=True)}
+    write_json(path, assemble(label, trackers, sequences, runs, params, criterion))
+    # Longest first, so that the last job to finish is a short one.
+    todo.sort(key=lambda job: -frames_of[_key(job[0])])
+    for job, new in executors.run(run_job, todo, executor, jobs, address):
+        runs += new
+        write_json(path, assemble(label, trackers, sequences, runs, params, criterion))
+        if progress:
+            progress(frames_of[_key(job[0])])
+    return assemble(label, trackers, sequences, runs, params, criterion)
+
+
+def _key(spec) -> str:
+    """A job's scenario spec as a dictionary key (a name or path, or a scenario's name)."""
+    return spec.name if isinstance(spec, Scenario) else str(spec)

@@ -1,0 +1,118 @@
+"""Hand-mask files: the exact per-frame masks ``handtrack render --masks`` writes for scoring.
+
+(N, H, W) bool masks, bit-packed along x and compressed (``.npz`` with ``bits`` and ``shape``):
+a 640x480 mask is 38 kB packed. :class:`MaskWriter` streams them to disk frame by frame (a long
+clip never sits in memory); reading keeps them packed and looks up one pixel at a time.
+"""
+
+from __future__ import annotations
+
+import io
+import zipfile
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from handsim.errors import HandsimError
+from handsim.render.ground_truth import mask_hull
+
+
+def _member(name: str) -> zipfile.ZipInfo:
+    """A zip member with a fixed time stamp: the same masks give the same file, byte for byte."""
+    info = zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0))
+    info.compress_type = zipfile.ZIP_DEFLATED
+    return info
+
+
+class MaskWriter:
+    """Writes ``n`` masks of ``(h, w)`` to ``path`` as they come, in ``np.load``'s npz format.
+
+    The packed array is one zip member whose ``.npy`` header states the final shape up front;
+    The file is complete only once exactly ``n`` masks were written and :meth:`close` ran;
+    callers write it under a temporary name and keep it only then.
+    """
+
+    def __init__(self, path: Path, n: int, shape: tuple[int, int]) -> None:
+        self.n, self.shape, self.written = n, tuple(shape), 0
+        self._zip = zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED)
+        self._bits = self._zip.open(_member("bits.npy"), "w", force_zip64=True)
+        header = {"descr": "|u1", "fortran_order": False,
+                  "shape": (n, shape[0], (shape[1] + 7) // 8)}
+        np.lib.format.write_array_header_1_0(self._bits, header)
+
+    def write(self, mask: np.ndarray) -> None:
+        mask = np.asarray(mask, bool)
+        if mask.shape != self.shape or self.written >= self.n:
+            raise ValueError(f"mask {self.written}: expected at most {self.n} masks of "
+                             f"{self.shape}, got {mask.shape}")
+        self._bits.write(np.packbits(mask, axis=-1).tobytes())
+        self.written += 1
+
+    @property
+    def complete(self) -> bool:
+        return self.written == self.n
+
+    def close(self) -> None:
+        """Finish the file (an incomplete one lacks ``shape`` and will not load)."""
+        self._bits.close()
+        if self.complete:
+            buf = io.BytesIO()
+            np.save(buf, np.array((self.n, *self.shape)))
+            self._zip.writestr(_member("shape.npy"), buf.getvalue())
+        self._zip.close()
+
+
+def save_masks(path: Path, masks: list[np.ndarray]) -> None:
+    """(N, H, W) bool masks, bit-packed and compressed, in one call."""
+    masks = list(masks)
+    writer = MaskWriter(path, len(masks), np.shape(masks[0]))
+    for m in masks:
+        writer.write(m)
+    writer.close()
+
+
+class PackedMasks:
+    """Masks as saved, bit-packed along x: one pixel is looked up without unpacking them all
+    (a 1000-frame clip would unpack to 300 MB)."""
+
+    def __init__(self, bits: np.ndarray, shape: tuple[int, int, int]) -> None:
+        self.bits = bits
+        self.shape = shape
+        self._hull_frame: int | None = None
+        self._hull: np.ndarray | None = None
+
+    def __len__(self) -> int:
+        return self.shape[0]
+
+    def contains(self, k: int, x: int, y: int) -> bool:
+        """Whether pixel (x, y) of frame ``k`` is on the hand (False outside the frame)."""
+        h, w = self.shape[1:]
+        return bool(0 <= x < w and 0 <= y < h and self.bits[k, y, x >> 3] >> (7 - (x & 7)) & 1)
+
+    def hull_contains(self, k: int, x: int, y: int) -> bool:
+        """Whether pixel (x, y) lies inside the convex hull of frame ``k``'s hand (the bench's
+        ``hull`` criterion); one frame is unpacked at a time."""
+        if self._hull_frame != k:
+            mask = np.unpackbits(self.bits[k], axis=-1)[:, :self.shape[2]]
+            self._hull_frame = k
+            self._hull = mask_hull(mask) if mask.any() else None
+        if self._hull is None:
+            return False
+        return cv2.pointPolygonTest(self._hull, (float(x), float(y)), False) >= 0
+
+
+def load_masks(path: Path) -> PackedMasks:
+    """The masks of ``path``, checked for a consistent shape; one-line errors otherwise."""
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            bits = data["bits"]
+            shape = tuple(int(v) for v in data["shape"])
+    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
+        raise HandsimError(f"cannot read masks {path}: write them with handtrack render "
+                           "--masks") from None
+    if len(shape) != 3 or bits.dtype != np.uint8 or bits.shape != (shape[0], shape[1],
+                                                                     (shape[2] + 7) // 8):
+        raise HandsimError(f"masks {path} are inconsistent (bits {bits.shape}, shape {shape}); "
+                           "write them again with handtrack render --masks")
+    return PackedMasks(bits, shape)

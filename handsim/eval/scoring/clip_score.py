@@ -1,0 +1,140 @@
+"""Scoring a tracker on an annotated clip (a video or a folder of frames), as the bench does.
+
+The tracker starts from the true box of the first fully visible frame. With the hand masks
+that ``handtrack render --masks`` writes, "on the hand" is the bench's test (hull or mask), so
+a rendered clip scores exactly as the bench scored its sequence; with boxes only (real,
+hand-annotated clips) it is the centroid falling inside the true box.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from handsim.errors import HandsimError
+from handsim.eval.formats.masks import load_masks
+from handsim.eval.formats.truth_csv import read_truth
+from handsim.eval.scoring import score
+from handsim.eval.scoring.sequence import failure, is_user
+from tracker.api import MIN_BOX_PX
+from tracker.registry import DEFAULT
+
+
+def score_clip(video: str, truth_path: Path, tracker_name: str = DEFAULT,
+               masks_path: Path | None = None, params: dict | None = None,
+               criterion: str = "hull") -> dict:
+    """The bench's metrics for one tracker on one annotated clip.
+
+    With masks, ``criterion`` is the bench's (``hull`` or ``mask``); with boxes only, on the
+    hand means inside the true box (``criterion`` is reported as ``box``).
+
+    The truth must have one row per frame of the clip, and masks (if given) one mask of the
+    frame's size per frame; the start box is clipped to the frame. Anything else is a
+    :class:`HandsimError` naming the file.
+    """
+    import tracker
+    from tracker.api import MIN_FRAME_PX
+    from tracker.live.sources import SourceError, open_source
+
+    truth = read_truth(truth_path)
+    masks = load_masks(masks_path) if masks_path is not None else None
+    try:
+        t = tracker.make(tracker_name, **(params or {}))
+        src = open_source(video)
+    except (SourceError, ValueError) as exc:
+        raise HandsimError(str(exc)) from None
+    try:
+        w, h = src.size
+        if min(w, h) < MIN_FRAME_PX:
+            raise HandsimError(f"{video} is {w}x{h}: trackers need frames of at least "
+                               f"{MIN_FRAME_PX}x{MIN_FRAME_PX} px")
+        if masks is not None and masks.shape[1:] != (h, w):
+            raise HandsimError(f"{masks_path} holds {masks.shape[2]}x{masks.shape[1]} masks, "
+                               f"the frames of {video} are {w}x{h}")
+        start = score.start_frame(truth.visible)
+        if start is None:
+            raise HandsimError(f"{truth_path}: the target is never fully visible (no row with "
+                               "visible 1 and a box), so there is nowhere to start")
+        box = _start_box(truth.box[start], w, h, truth_path, start)
+        if criterion not in ("hull", "mask"):
+            raise HandsimError(f"criterion must be hull or mask, got {criterion!r}")
+        run, n = _run(src, t, truth, masks, start, box, video, truth_path, masks_path,
+                      criterion)
+    except HandsimError:
+        raise
+    except ValueError as exc:  # a tracker refusing the clip's frames (too small, not RGB)
+        raise HandsimError(f"{video}: {exc}") from None
+    except Exception as exc:
+        if not is_user(tracker_name):
+            raise
+        raise HandsimError(failure(tracker_name, exc)) from None
+    finally:
+        src.close()
+    if n != len(truth):
+        raise HandsimError(f"{truth_path} has {len(truth)} rows but {video} has {n} frames; "
+                           "the truth needs one row per frame")
+    return {"sequence": str(video), "tracker": tracker_name,
+            "criterion": criterion if masks is not None else "box", **run}
+
+
+def _start_box(box: np.ndarray, w: int, h: int, truth_path: Path, k: int) -> tuple[int, ...]:
+    """The first true box clipped to the frame, at least ``MIN_BOX_PX`` on each side."""
+    x0, y0 = max(box[0], 0.0), max(box[1], 0.0)
+    x1, y1 = min(box[0] + box[2], float(w)), min(box[1] + box[3], float(h))
+    if x1 - x0 < MIN_BOX_PX or y1 - y0 < MIN_BOX_PX:
+        raise HandsimError(f"{truth_path} frame {k}: the start box {list(box)} covers less than "
+                           f"{MIN_BOX_PX}x{MIN_BOX_PX} px of the {w}x{h} frame; fix that row")
+    xi, yi = int(np.floor(x0)), int(np.floor(y0))
+    return xi, yi, int(np.floor(x1)) - xi, int(np.floor(y1)) - yi
+
+
+def _run(src, t, truth, masks, start, box, video, truth_path, masks_path, criterion
+         ) -> tuple[dict, int]:
+    n = 0
+    centroids, lost, on = [], [], []
+    spent = 0.0
+    for k, frame in enumerate(src.frames()):
+        if k >= len(truth):
+            raise HandsimError(f"{truth_path} has {len(truth)} rows, fewer than the frames of "
+                               f"{video} (frame {k} has none); the truth needs one row per frame")
+        if masks is not None and k >= len(masks):
+            raise HandsimError(f"{masks_path} has {len(masks)} masks, fewer than the frames of "
+                               f"{video}; render them again with --masks")
+        n = k + 1
+        if k < start:
+            centroids.append((np.nan, np.nan))
+            lost.append(False)
+            on.append(False)
+            continue
+        if k == start:
+            r = t.init(frame, box)
+            c = truth.centroid[k]
+        else:
+            c0 = time.perf_counter()
+            r = t.update(frame)
+            spent += time.perf_counter() - c0
+            c = np.array(r.centroid)
+        centroids.append(tuple(c))
+        lost.append(bool(r.lost) and k > start)
+        on.append(k == start or _on_target(c, k, truth, masks, criterion))
+    if n <= start:
+        return {}, n
+    c = np.array(centroids, float)
+    speed = np.r_[0.0, np.hypot(*np.diff(truth.centroid[:n], axis=0).T)]
+    run = score.score_run(start=start, centroids=c, on_hand=np.array(on), lost=np.array(lost),
+                          truth_centroids=truth.centroid[:n], visible=truth.visible[:n],
+                          over_face=np.zeros(n, bool), speed=np.nan_to_num(speed),
+                          posture=["unknown"] * n, light=np.ones(n), seconds=spent)
+    return run, n
+
+
+def _on_target(c: np.ndarray, k: int, truth, masks, criterion: str) -> bool:
+    if not np.all(np.isfinite(c)):
+        return False
+    if masks is not None:
+        x, y = int(np.floor(c[0])), int(np.floor(c[1]))
+        return masks.hull_contains(k, x, y) if criterion == "hull" else masks.contains(k, x, y)
+    x, y, w, h = truth.box[k]
+    return bool(np.isfinite(x) and x <= c[0] < x + w and y <= c[1] < y + h)

@@ -1,0 +1,155 @@
+"""One sequence of the bench: rendered once, every tracker run on it in lockstep, scored.
+
+The simulator costs more than a tracker, so a sequence is rendered once and each frame goes to
+all trackers in turn. A user's tracker (a plugin or an import path) that cannot be made, breaks
+the protocol or raises is not a crash of the bench: its run on that sequence is recorded as
+failed (``failed``: one line saying why, ``tracked_frames`` 0) and the others go on. A built-in
+tracker that raises is a bug here, and raises.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from handsim.errors import HandsimError
+from handsim.eval.scoring import score
+from handsim.render.ground_truth import CRITERIA
+
+#: Every run is scored by both criteria (:data:`handsim.render.ground_truth.CRITERIA`);
+#: ``hull``, what a person judging by eye counts as on the hand, is the bench's default.
+DEFAULT_CRITERION = "hull"
+
+
+def check_trackers(names: Sequence[str], params: Mapping[str, dict] | None = None) -> None:
+    """One-line errors for an empty or repeated tracker list, unknown names, bad parameters of
+    built-in trackers. (A user's tracker that fails is recorded per run, not refused here.)"""
+    import tracker
+
+    if not names:
+        raise HandsimError(f"no tracker given; name one or more of {', '.join(tracker.names())}")
+    repeated = sorted({n for n in names if list(names).count(n) > 1})
+    if repeated:
+        raise HandsimError(f"tracker {repeated[0]!r} is named twice; name each tracker once")
+    known = tracker.names()
+    for n in names:
+        if n not in known and not tracker.is_import_path(n):
+            raise HandsimError(f"unknown tracker {n!r}; choose from {', '.join(known)}, or give "
+                               "an import path such as mypkg.mymod:MyTracker")
+        if is_user(n):
+            continue
+        try:
+            tracker.make(n, **(params or {}).get(n, {}))
+        except ValueError as exc:
+            raise HandsimError(str(exc)) from None
+
+
+def is_user(name: str) -> bool:
+    """A tracker from outside this package: its failures are recorded, not raised."""
+    from tracker.registry import is_builtin
+
+    return not is_builtin(name)
+
+
+def failure(name: str, exc: BaseException) -> str:
+    """One line saying how a user's tracker failed."""
+    text = " ".join(str(exc).split())
+    return text if text.startswith(f"tracker {name}:") else \
+        f"tracker {name}: {type(exc).__name__}: {text}"
+
+
+def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] | None = None,
+                 seed: int | None = None, criterion: str = DEFAULT_CRITERION) -> list[dict]:
+    """Render one sequence (a scenario name, path or object; ``seed`` default: the scenario's)
+    and score each tracker on it; one run dict per tracker.
+
+    Each run is scored by both criteria (``criteria``: ``hull`` and ``mask``); its top-level
+    ``tracked_frames``, ``judged_frames``, ``on_hand_fraction``, ``lost_at`` and
+    ``lost_cause`` are those of ``criterion``.
+    """
+    import tracker
+    from handsim.env import HandTrackingEnv
+
+    env = HandTrackingEnv(scenario)
+    sc = env.scenario
+    seed = sc.seed if seed is None else seed
+    n = sc.frames
+    made, failed = {}, {}
+    for name in trackers:
+        try:
+            made[name] = tracker.make(name, **(params or {}).get(name, {}))
+        except Exception as exc:
+            if not is_user(name):
+                raise
+            failed[name] = (0, failure(name, exc))
+    truth = np.full((n, 2), np.nan)
+    visible, over_face, speed, light = (np.zeros(n) for _ in range(4))
+    posture: list[str] = []
+    out = {name: {"c": np.full((n, 2), np.nan), **{c: np.zeros(n, bool) for c in CRITERIA},
+                  "lost": np.zeros(n, bool), "s": 0.0} for name in trackers}
+    start = None
+    action = np.zeros(2, np.float32)
+    obs, info = env.reset(seed=seed)
+    for k in range(n):
+        if k:
+            obs, _, _, _, info = env.step(action)
+        truth[k] = info["hand_centroid"]
+        visible[k], over_face[k] = info["hand_visible_fraction"], info["over_face"]
+        speed[k], light[k] = float(np.hypot(*info["hand_velocity"])), info["light_gain"]
+        posture.append(info["posture"])
+        if start is None:
+            if visible[k] >= 1.0:
+                start = k
+                box = tuple(int(v) for v in info["hand_bbox"])
+                for name, t in list(made.items()):
+                    if _guard(made, failed, name, k, t.init, obs, box) is not None:
+                        out[name]["c"][k] = truth[k]
+                        for c in CRITERIA:
+                            out[name][c][k] = True
+            continue
+        for name, t in list(made.items()):
+            t0 = time.perf_counter()
+            r = _guard(made, failed, name, k, t.update, obs)
+            out[name]["s"] += time.perf_counter() - t0
+            if r is not None:
+                out[name]["c"][k], out[name]["lost"][k] = r.centroid, r.lost
+        names = list(made)
+        points = np.array([out[name]["c"][k] for name in names]).reshape(-1, 2)
+        for c in CRITERIA:
+            for name, hit in zip(names, env.hand_contains(points, c), strict=True):
+                out[name][c][k] = hit
+    if start is None:
+        raise HandsimError(f"{sc.name}: the hand is never fully visible, nothing to track")
+    runs = []
+    for name in trackers:
+        o = out[name]
+        by = {c: score.score_run(start=start, centroids=o["c"], on_hand=o[c], lost=o["lost"],
+                                 truth_centroids=truth, visible=visible, over_face=over_face,
+                                 speed=speed, posture=posture, light=light, seconds=o["s"])
+              for c in CRITERIA}
+        if name in failed:
+            at, why = failed[name]
+            for c in CRITERIA:
+                by[c].update(tracked_frames=0, lost_at=at, lost_cause="failed")
+        run = {"sequence": sc.name, "seed": seed, "type": sc.type, "tracker": name,
+               **by[criterion],
+               "criteria": {c: {k: by[c][k] for k in score.CRITERION_KEYS} for c in CRITERIA}}
+        if name in failed:
+            run["failed"] = failed[name][1]
+        runs.append(run)
+    return runs
+
+
+def _guard(made: dict, failed: dict, name: str, frame: int, call, *args):
+    """``call(*args)``, or None with ``name`` moved from ``made`` to ``failed`` if a user's tracker
+    raises (a built-in tracker's exception is a bug and propagates)."""
+    try:
+        return call(*args)
+    except Exception as exc:
+        if not is_user(name):
+            raise
+        del made[name]
+        failed[name] = (frame, failure(name, exc))
+        return None

@@ -1,0 +1,5 @@
+"""Inputs from outside: real videos and image folders fitted to the simulator's frame, plates
+(a real room to draw over) with what the hand takes from them, and faces found in real frames.
+
+Imports ``handsim.world``; never ``handsim.render``, ``handsim.eval`` or the entry points.
+"""
