@@ -1,9 +1,9 @@
 """CamShift (Bradski 1998) as OpenCV implements it, on the hue-saturation back-projection.
 
 The back-projection (the cost of a frame) covers the window grown by ``search_factor``.
-``downsample`` k > 1 computes it on every k-th pixel only: 0.58 ms instead of 0.71 ms a frame
-at k = 2, but the coarser window changes CamShift's behaviour (on the quick suite its summed
-tracking length falls from 441 to 323 frames), so the default is OpenCV's full resolution.
+``downsample`` k > 1 computes it on every k-th pixel only: a little faster, but the coarser
+window changes CamShift's behaviour and shortens its tracks, so the default is OpenCV's full
+resolution (docs/tuning.md).
 """
 
 from __future__ import annotations

@@ -20,6 +20,7 @@ import cv2
 import numpy as np
 
 from tracker import colour, flock, klt
+from tracker import shared_fields as sf
 from tracker.api import Tracker, TrackResult, box_around
 from tracker.params import check, check_at_most, rng_field
 
@@ -28,16 +29,16 @@ from tracker.params import check, check_at_most, rng_field
 class FoFParams:
     """HandVu's default configuration (``config/default.conductor``, ``OpticalFlow.cpp``)."""
 
-    n_features: int = rng_field(4, 1000, 50, "features in the flock")
-    min_features: int = rng_field(1, 1000, 15, "lost when fewer features survive LK")
-    xi_col: float = rng_field(0.0, 100.0, 3.0, "[px] collision distance (paper: xi_col)")
-    lk_win: int = rng_field(5, 101, 23, "[px] LK window side (HandVu's 11 half-width)")
-    lk_levels: int = rng_field(0, 6, 3, "LK pyramid levels")
-    lk_max_error: float = rng_field(1.0, 255.0, 50.0, "cv2 mean abs. patch error limit")
+    n_features: int = sf.n_features()
+    min_features: int = sf.min_features()
+    xi_col: float = sf.xi_col()
+    lk_win: int = sf.lk_win()
+    lk_levels: int = sf.lk_levels()
+    lk_max_error: float = sf.lk_max_error()
     relearn_s: float = rng_field(0.0, 1e6, 0.0, "[s] re-learn the colour model this often while "
                                  "tracking; 0: never (HandVu learns it at init only)")
     fps: float = rng_field(1.0, 1000.0, 30.0, "[Hz] frame rate, for relearn_s")
-    seed: int = rng_field(0, 2**32 - 1, 0, "seed of the random relocations")
+    seed: int = sf.seed()
 
     def __post_init__(self) -> None:
         check(self)

@@ -35,7 +35,8 @@ face. Each frame here:
 
 Two hands: the particles lead only from a stuck or lost flock (a second, moving hand beside a
 still tracked one has the likelier window). One parameter set for all suites and clips; each
-value below says where it comes from. Known weaknesses: a bare forearm is skin too, so more
+value in :class:`~tracker.guided_params.GuidedParams` says where it comes from (what was
+measured: docs/tuning.md). Known weaknesses: a bare forearm is skin too, so more
 re-centring would pull the output toward the wrist; a hand that comes back into the frame
 slowly (under ``enter_factor`` x its size within the frames its blob touches the edge) is not
 found again.

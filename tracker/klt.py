@@ -4,9 +4,8 @@ HandVu's settings, converted to ``cv2``: the old API's 11 x 11 window is a half-
 ``winSize=(23, 23)``; 3 pyramid levels; stop at 20 iterations or eps 0.03. HandVu drops a
 feature whose sqrt(SSD) over the window exceeds 1150, i.e. an RMS difference of
 1150 / 23 = 50 grey levels; ``cv2`` reports the mean absolute difference per pixel, which is at
-most the RMS, so 50 is the comparable limit. Corners are searched in the box only
-(``goodFeaturesToTrack`` on the full frame costs 3.5-4.4 ms against 0.2 ms in a box); the flow
-runs on a crop around the flock (a 300 x 300 crop costs ~40 % less than the full frame).
+most the RMS, so 50 is the comparable limit. Corners are searched in the box only, and the
+flow runs on a crop around the flock: both cost a fraction of the full frame's (docs/tuning.md).
 Pyramids are rebuilt per call: passing ``buildOpticalFlowPyramid`` output fails in Python
 (opencv #4777).
 """

@@ -186,8 +186,8 @@ def edge_window(centre: np.ndarray, size: np.ndarray, shape: tuple[int, int]
 def leaving(predicted: np.ndarray, shape: tuple[int, int]) -> bool:
     """Whether the hand is predicted (centre at ``predicted`` (x, y), px) to be outside a frame
     of ``shape`` (h, w): more than half of it beyond the edge, so what the flock holds at the
-    edge next is at best its rim, more likely something beside the exit (an orange chair
-    there held the guided flock for 45 frames on a real seated clip)."""
+    edge next is at best its rim, more likely something beside the exit (a skin-coloured
+    chair; docs/tuning.md)."""
     x, y = np.asarray(predicted, float)
     h, w = shape
     return not (0.0 <= x < w and 0.0 <= y < h)

@@ -31,6 +31,7 @@ import cv2
 import numpy as np
 
 from tracker import colour, likelihood, particles
+from tracker import shared_fields as sf
 from tracker.api import Tracker, TrackResult
 from tracker.likelihood import mean_shift
 from tracker.params import check, rng_field
@@ -40,17 +41,17 @@ from tracker.params import check, rng_field
 class MSEPFParams:
     """MSEPF as the HTFOA paper ran it (100 particles), with reconstructed details."""
 
-    n_particles: int = rng_field(1, 100000, 100, "particles (the paper: 100)")
-    mean_shift_iterations: int = rng_field(0, 50, 3, "mean-shift steps per particle")
-    position_noise: float = rng_field(0.0, 5.0, 0.15, "centre noise x (w + h) / 2")
-    velocity_noise: float = rng_field(0.0, 5.0, 0.05, "velocity noise x (w + h) / 2")
+    n_particles: int = sf.n_particles()
+    mean_shift_iterations: int = sf.mean_shift_iterations()
+    position_noise: float = sf.position_noise()
+    velocity_noise: float = sf.velocity_noise()
     scale_noise: float = rng_field(0.0, 1.0, 0.0, "log-scale noise per frame (0: fixed size)")
-    velocity_damping: float = rng_field(0.0, 1.0, 0.7, "velocity kept per frame")
-    motion_floor: float = rng_field(0.0, 1.0, 0.5, "weight of still skin pixels")
-    motion_threshold: float = rng_field(0.0, 255.0, 12.0, "grey-level change that is motion")
-    likelihood_sharpness: float = rng_field(0.0, 1000.0, 12.0, "lambda of the weights")
-    lost_below: float = rng_field(0.0, 1.0, 0.08, "lost when the best window's mean L is less")
-    seed: int = rng_field(0, 2**32 - 1, 0, "seed of the particle noise and resampling")
+    velocity_damping: float = sf.velocity_damping()
+    motion_floor: float = sf.motion_floor()
+    motion_threshold: float = sf.motion_threshold()
+    likelihood_sharpness: float = sf.likelihood_sharpness()
+    lost_below: float = sf.lost_below()
+    seed: int = sf.seed()
 
     def __post_init__(self) -> None:
         check(self)

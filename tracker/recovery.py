@@ -3,8 +3,8 @@ loss, and noticing that it left the frame.
 
 After a loss, skin blobs of the hand's size are searched near the last position, then in the
 whole frame. A hand that leaves the frame is lost until a *moving* skin blob cut by the frame's
-edge comes in: on a real seated clip the flock otherwise held an orange chair at the exit for
-45 frames and never found the hand that came back beside it.
+edge comes in: otherwise the flock holds still skin-coloured things at the exit (a chair) and
+misses the hand that comes back beside them (docs/tuning.md).
 """
 
 from __future__ import annotations

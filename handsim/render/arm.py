@@ -18,7 +18,7 @@ import numpy as np
 from handsim.render import skin, textures
 from handsim.render.blur import BLUR_MIN_PX, composite_clipped, motion_blur
 from handsim.render.details import SKIN_TILE, palm_lines, skin_texture
-from handsim.render.fixed import SHIFT, fix
+from handsim.render.fixed import SHIFT, fix, fix_length
 from handsim.render.hand_parts import Canvases, draw_hand
 from handsim.render.labels import ARM_SKIN, CLOTHING
 from handsim.render.shading import cast_shadow, shade8, shade_inside
@@ -30,8 +30,7 @@ from handsim.world.scene import Scene
 HEIGHT_SIGMA = 0.45
 #: A part lying over another (a fist's folded fingers over its palm) is rounded again by its
 #: own silhouette, at this share of the hand's shading: in full, as a finger is a whole
-#: cylinder wherever it lies (at half, the outside detector found 46 % of the quick suite's
-#: fists, 26 % over the face; in full 53 % and 46 %, every other posture as often or more).
+#: cylinder wherever it lies (docs/tuning.md).
 RAISED_SHADING = 1.0
 #: The shading map is computed at 1/SHADING_SCALE resolution (it is smooth).
 SHADING_SCALE = 4
@@ -195,4 +194,4 @@ class ArmLayer:
                                         (label, origins[1], value, cv2.LINE_8)):
             cv2.fillConvexPoly(canvas, fix(quad - origin), col, aa, SHIFT)
             for centre, r in ((elbow, we), (wrist, ww)):
-                cv2.circle(canvas, tuple(fix(centre - origin)), int(r * 16), col, -1, aa, SHIFT)
+                cv2.circle(canvas, tuple(fix(centre - origin)), fix_length(r), col, -1, aa, SHIFT)

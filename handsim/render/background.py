@@ -18,9 +18,8 @@ from handsim.render import textures
 WALLS = [(226, 222, 212), (214, 200, 176), (200, 202, 204), (200, 214, 196), (196, 208, 220)]
 BOOKS = [(150, 40, 40), (40, 70, 130), (50, 110, 60), (200, 170, 60), (90, 60, 40),
          (220, 220, 210), (30, 30, 35), (160, 90, 30), (110, 40, 90), (70, 120, 140)]
-#: The wall paint's fine grain (relative std of the fabric weave): real webcam frames are
-#: 59-83 % flat at 8 px (8x8 blocks under 4 DN std; median block std 1.0-2.4 DN;
-#: ``handtrack fidelity``'s ``texture_*``); at 0.05 the drawn scene was 35-41 % flat.
+#: The wall paint's fine grain (relative std of the fabric weave): faint, as real webcam walls
+#: are mostly flat in 8x8 blocks (``handtrack fidelity``'s ``texture_*``; docs/tuning.md).
 WALL_WEAVE = 0.01
 DEFOCUS_SIGMA = 1.1  # [px] background blur at the user's focus distance
 #: Sheets and notes on the wall: always this many, plus up to this many more with clutter.
@@ -117,8 +116,8 @@ def _picture(img, w, h, side, rng) -> None:
 
 def _notices(img, w, h, side, clutter, rng) -> None:
     """Printed sheets and sticky notes pinned to the wall, their text lines as short dark
-    dashes: the small corners a real office wall is full of (real webcam backgrounds hold
-    0.7-2.6 corners per 1000 px, ``handtrack fidelity``; the bare painted wall had 0.5)."""
+    dashes: the small corners a real office wall is full of (``handtrack fidelity``'s corner
+    density; docs/tuning.md)."""
     for _ in range(NOTICES[0] + min(clutter, NOTICES[1])):
         sw, sh = rng.uniform(0.04, 0.07) * w, rng.uniform(0.06, 0.1) * h
         x0 = rng.uniform(0.22, 0.7) * w if rng.random() < 0.6 else rng.uniform(0.02, 0.95) * w

@@ -17,14 +17,13 @@ import cv2
 import numpy as np
 
 from handsim.render import hand_outline as shape
-from handsim.render.fixed import SHIFT, fix
+from handsim.render.fixed import SHIFT, fix, fix_length
 from handsim.render.labels import HAND
 from handsim.world.hand_dimensions import FINGER_LENS, FINGER_WIDTHS, INDEX_CORNER, THUMB_WIDTH
 from handsim.world.rig import HandPose
 
 #: Shading multipliers (x/128) of a part's rim where it lies on another part, and of a crease:
-#: faint, as real ones are at a webcam's resolution (at 100 and 108 the lines alone made the
-#: palm's ``hand_grain`` read 1.8 DN against 0.8 without them; real video clips read 0.7-1.0).
+#: faint, as real ones are at a webcam's resolution (``hand_grain``; docs/tuning.md).
 RIM_SHADE, CREASE_SHADE = 108, 116
 #: Rim and crease widths as shares of the hand's length [px].
 RIM_WIDTH, CREASE_WIDTH = 0.012, 0.01
@@ -210,7 +209,7 @@ def _joint_creases(chains: np.ndarray, widths: np.ndarray) -> np.ndarray:
 
 
 def _nail(rgb: np.ndarray, centre: np.ndarray, radius: float, colour) -> None:
-    cv2.circle(rgb, tuple(fix(centre)), int(radius * 16), colour, -1, cv2.LINE_AA, SHIFT)
+    cv2.circle(rgb, tuple(fix(centre)), fix_length(radius), colour, -1, cv2.LINE_AA, SHIFT)
 
 
 def _folded_nail(cv: Canvases, joints: np.ndarray, width: float, colour, rim: int) -> None:
@@ -225,7 +224,7 @@ def _folded_nail(cv: Canvases, joints: np.ndarray, width: float, colour, rim: in
     centre = joints[2] - 0.12 * width * u
     angle = math.degrees(math.atan2(u[1], u[0]))
     # Semi-axes along and across the finger: a nail is 0.6 of its tip wide.
-    axes = (int(0.2 * width * 16), int(0.27 * width * 16))
+    axes = (fix_length(0.2 * width), fix_length(0.27 * width))
     cv2.ellipse(cv.rgba, tuple(fix(centre - cv.corigin)), axes, angle, 0, 360, colour, -1,
                 cv2.LINE_AA, SHIFT)
     cv2.ellipse(cv.detail, tuple(fix(centre - cv.dorigin)), axes, angle, 0, 360, RIM_SHADE,
@@ -238,6 +237,6 @@ def _thumb_nail(rgb: np.ndarray, thumb: np.ndarray, width: float, colour) -> Non
     norm = max(float(np.hypot(*tip_dir)), 1e-6)
     side = np.array([tip_dir[1], -tip_dir[0]]) / norm
     centre = thumb[2] + 0.62 * tip_dir + side * 0.22 * width
-    axes = (int(0.2 * width * 16), int(0.33 * norm * 16))
+    axes = (fix_length(0.2 * width), fix_length(0.33 * norm))
     angle = math.degrees(math.atan2(tip_dir[1], tip_dir[0])) - 90
     cv2.ellipse(rgb, tuple(fix(centre)), axes, angle, 0, 360, colour, -1, cv2.LINE_AA, SHIFT)

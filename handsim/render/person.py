@@ -16,7 +16,7 @@ import cv2
 import numpy as np
 
 from handsim.render import skin, textures
-from handsim.render.fixed import SHIFT, fix
+from handsim.render.fixed import SHIFT, fix, fix_length
 from handsim.render.labels import ARM_SKIN, CLOTHING, FACE_SKIN
 from handsim.render.shading import apply_shading
 from handsim.world.body import NECK_HALF_M, SHOULDER_DROP_M, SHOULDER_HALF_M
@@ -25,23 +25,20 @@ from handsim.world.scenario import Person
 FACE_HALF_W_RATIO = 0.34  # face width / face height
 
 #: Face skin's mid-scale unevenness (sigma [px], relative amplitude), and stubble (share of
-#: pixels, brightness kept). Matched to real webcam faces by ``handtrack fidelity``'s
-#: ``face_grain`` (what a 1.5 px blur leaves in the face box's inner half): 1.05-1.16 DN on the
-#: real video clips, 4.1 on the JPEG frames. The drawn face read 7.7, nearly all of it its
-#: painted features (eyes, brows, nose, mouth) and stubble (0.8 without them): at full
-#: contrast and sharp, where a webcam sees soft shapes a little darker than the skin.
+#: pixels, brightness kept), matched to real webcam faces by ``handtrack fidelity``'s
+#: ``face_grain`` (docs/tuning.md).
 FACE_UNEVENNESS = (2.0, 0.015)
 STUBBLE_DENSITY, STUBBLE_DARKEN = 0.2, 0.93
 #: Brows and eye whites as mixtures with the skin beside them (their share of hair colour and
 #: of white), the eye's opening (half-height, in face half-heights), and the lens's blur of
-#: the drawn head [px]: with brows and eyes so mixed, a blur of 0.6 px read 4.6 DN and 0.9 px
-#: 3.9 (3.8 in ``handtrack fidelity --suite quick``).
+#: the drawn head [px]: a webcam sees the face's features as soft shapes a little darker than
+#: the skin, not at full contrast and sharp (``face_grain``; docs/tuning.md).
 BROW_OVER_SKIN, EYE_WHITE_OVER_SKIN, EYE_OPEN = 0.55, 0.6, 0.05
 FACE_LENS_SIGMA = 0.9
 RELIEF_STRENGTH = 0.7  # opacity of the folds' shadow at its darkest
 #: The clothes' fine weave (relative std): at webcam resolution real shirts are as flat at
-#: 8 px as the wall (see ``background.WALL_WEAVE``); at 0.05 a swaying shirt's grain also read
-#: as temporal noise in flat blocks.
+#: 8 px as the wall (see ``background.WALL_WEAVE``), and a swaying shirt's grain would read as
+#: temporal noise in flat blocks (docs/tuning.md).
 CLOTH_WEAVE = 0.01
 
 
@@ -112,7 +109,7 @@ def draw_head(person: Person, tone: np.ndarray, s: float, light: np.ndarray,
     fill(rgba, label, at(face_outline(a, b)), face_tone, skin_value)
     face_alpha = rgba[..., 3].copy()
     for side in (-1, 1):  # cheeks
-        cv2.circle(rgba, tuple(fix(at([side * 0.48 * a, 0.32 * b]))), int(0.28 * a * 16),
+        cv2.circle(rgba, tuple(fix(at([side * 0.48 * a, 0.32 * b]))), fix_length(0.28 * a),
                    (*skin.region(tone, "cheek"), 255), -1, cv2.LINE_AA, SHIFT)
     # The hair cap: a larger ellipse above the hairline, clipped by the face below it.
     cap = ellipse_points(0, -0.3 * b, 1.1 * a, 0.82 * b, t0=math.pi * 0.94, t1=math.pi * 2.06)
@@ -187,7 +184,7 @@ def _features(rgba, person: Person, tone, a, b, at, rng) -> None:
             fill(rgba, None, at(ellipse_points(cx + side * 0.02 * a, eye_y, r * b,
                                                min(r, EYE_OPEN) * b)), colour, 0)
         cv2.circle(rgba, tuple(fix(at([cx + side * 0.05 * a, eye_y - 0.015 * b]))),
-                   int(0.012 * b * 16), (220, 220, 220, 255), -1, cv2.LINE_AA, SHIFT)
+                   fix_length(0.012 * b), (220, 220, 220, 255), -1, cv2.LINE_AA, SHIFT)
         stroke(rgba, at(ellipse_points(cx, eye_y + 0.01 * b, 0.26 * a, 0.08 * b, n=16,
                                        t0=math.pi * 1.05, t1=math.pi * 1.95)), (40, 30, 28),
                max(1.5, 0.02 * b))

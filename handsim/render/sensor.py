@@ -15,10 +15,9 @@ import numpy as np
 TILE_MARGIN = 64
 #: Demosaicing spreads noise over ~1 px and correlates channels.
 NOISE_BLUR_SIGMA, NOISE_CHANNEL_MIX = 0.6, 0.35
-#: Noise by brightness, matched to real webcam clips (``handtrack fidelity``: temporal noise in
-#: still, flat 8x8 grey blocks, what is left after the camera's own denoising and compression:
-#: 0.26-0.53 DN in the dark, 0.09-0.54 at mid grey, 0-0.31 in highlights): shot noise grows as
-#: sqrt(READ + SHOT * level) [DN^2] and highlights above KNEE lose it as they near clipping and
+#: Noise by brightness, matched to the temporal noise ``handtrack fidelity`` reads in real
+#: webcam clips' still, flat 8x8 blocks (docs/tuning.md): its std grows as
+#: sqrt(READ + SHOT * level) [DN] and highlights above KNEE lose it as they near clipping and
 #: the pipeline flattens them. ``sigma`` is the curve's value at mid grey in one channel.
 READ_VAR, SHOT_VAR, KNEE = 0.13, 0.009, 100.0
 MID_GREY = 128.0

@@ -11,9 +11,8 @@ import numpy as np
 
 #: Skin detail: low-frequency blotches (sigma [px], relative amplitude), and no pores: at a
 #: webcam's resolution, after its denoising and compression, skin has no fine grain of its own
-#: (``handtrack fidelity``'s ``hand_grain``: 0.71 and 1.03 DN on the real video clips, 3.2 on
-#: the JPEG frames, where it is block edges). Pores at 3 % made the simulated hand read 4.6 DN
-#: and seed its LK features all over its palm, where real hands have them at their outline.
+#: (``handtrack fidelity``'s ``hand_grain``), and pores would seed LK features all over the
+#: palm, where real hands have them at their outline (docs/tuning.md).
 SKIN_BLOTCH = (6.0, 0.025)
 SKIN_REDNESS = 0.012
 

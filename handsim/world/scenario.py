@@ -25,9 +25,8 @@ from handsim.world.factors import apply_factors
 from handsim.world.settings import CameraConfig, Lighting, SceneConfig
 
 #: Peak hand speed of each movement [m/s]. Slow: a hand drifting past the face in 1-3 s, the
-#: paper's slow videos; quick: a sweeping wave or a fast point, measured on real webcam clips
-#: (``handtrack fidelity``): their fastest hands move 0.21-0.31 hand widths a frame at the 95th
-#: percentile, at most 0.3-0.5, which peaks of 0.5-1.2 m/s give (0.8-2.0 gave twice that).
+#: paper's slow videos; quick: a sweeping wave or a fast point, as fast in hand widths a frame
+#: as the fastest hands of real webcam clips (``handtrack fidelity``; docs/tuning.md).
 SPEED_BANDS_MPS = {"slow": (0.10, 0.30), "quick": (0.50, 1.20)}
 #: A continuous peak speed (``motion.speed_mps``) counts as Table 1's "quick" above this [m/s]:
 #: midway between the bands, whose gap (0.3-0.5) no shipped scenario uses.

@@ -22,8 +22,7 @@ class Lighting:
                                             metadata=bounded(0.0, 1.0, ordered=True))
     drift: float = field(default=0.03, metadata=bounded(0.0, 0.3))  # slow auto-exposure wander
     # Mains beat, relative. Off by default: webcams' anti-flicker exposure holds real rooms
-    # still (``handtrack fidelity`` light_change: real clips change 0.05-0.10 % a frame, median;
-    # at 0.01 the simulated room changed 1.0 %, and the drift alone gives 0.05-0.08 %).
+    # still (``handtrack fidelity``'s light_change; docs/tuning.md).
     flicker: float = field(default=0.0, metadata=bounded(0.0, 0.2))
     temperature_k: float = field(default=4800.0, metadata=bounded(2000, 10000))
     temperature_end_k: float | None = field(default=None, metadata=bounded(2000, 10000))
@@ -39,10 +38,9 @@ class CameraConfig:
     """The webcam: field of view, sensor noise, shutter and compression."""
 
     hfov_deg: float = field(default=60.0, metadata=bounded(40, 100))
-    # Noise std at mid grey [DN] at gain 1 (darker and clipping pixels get less, as measured on
-    # real webcam clips; see handsim.render.sensor). ``handtrack fidelity``: real clips' flat
-    # mid-grey blocks change 0.35 DN (pooled; 0.09-0.54 by clip); at 0.65 the simulated ones
-    # read 0.60 once the room stopped flickering, at 0.38 they read 0.39 (quick suite).
+    # Noise std at mid grey [DN] at gain 1 (darker and clipping pixels get less: see
+    # handsim.render.sensor), matched to real webcam clips' flat mid-grey blocks as
+    # ``handtrack fidelity`` reads them (docs/tuning.md).
     noise_sigma: float = field(default=0.38, metadata=bounded(0.0, 20.0))
     exposure: float = field(default=0.5, metadata=bounded(0.0, 1.0))  # shutter / frame time
     #: Automatic exposure and white balance (:mod:`handsim.world.exposure`): the exposure
