@@ -52,8 +52,8 @@ def fidelity(ns: argparse.Namespace) -> int:
     import json
 
     from handsim.eval.bench.runner import load_suite
-    from handsim.eval.fidelity import clips as fc
     from handsim.eval.fidelity import meter as fd
+    from handsim.eval.fidelity import sources as fc
     from handsim.eval.fidelity import summary as fr
     from tracker.live.sources import SourceError
 

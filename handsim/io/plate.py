@@ -8,7 +8,7 @@ by scikit-image's LBP cascade (:mod:`~handsim.io.face_finder`) on every few fram
 plate, measured once, the hand takes what makes it belong there:
 
 - its skin: the face's own skin (pixels on the skin locus in the inner face box), as the face
-  tint (:data:`handsim.world.colour.REGION_TINT`) relates a face to the hand beside it;
+  tint (:data:`handsim.world.chromaticity.REGION_TINT`) relates a face to the hand beside it;
 - exposure and white balance per frame: the face's colour in that frame over its median;
 - its sleeves: the shirt's colour below the face;
 - its noise: the plate's temporal noise at mid grey in still, flat blocks
@@ -27,7 +27,7 @@ from handsim.errors import ScenarioError
 from handsim.io.face_finder import FaceCascade
 from handsim.io.frame_stats import temporal_noise
 from handsim.io.video import read_plate
-from handsim.world.colour import REGION_TINT, skin_locus_mask
+from handsim.world.chromaticity import REGION_TINT, skin_locus_mask
 from handsim.world.plate_track import PlateTrack, smooth_faces
 from handsim.world.settings import SceneConfig
 

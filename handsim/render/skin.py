@@ -1,7 +1,7 @@
 """Skin as drawn: per-person tones and body-region tints, on the skin locus.
 
 A person's tone is drawn around their base colour inside the skin locus
-(:mod:`handsim.world.colour`); regions differ as real skin does (palms lighter and pinker than
+(:mod:`handsim.world.chromaticity`); regions differ as real skin does (palms lighter and pinker than
 the back of the hand, the forearm slightly darker, the face redder at the cheeks).
 """
 
@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from handsim.world.colour import REGION_TINT, SKIN_LOCUS_G, SKIN_LOCUS_R, chromaticity
+from handsim.world.chromaticity import REGION_TINT, SKIN_LOCUS_G, SKIN_LOCUS_R, chromaticity
 
 #: Per-episode tone variation: relative luminance and chromaticity shift (1 sigma).
 TONE_LUMA_SIGMA, TONE_CHROMA_SIGMA = 0.04, 0.006

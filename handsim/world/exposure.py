@@ -6,7 +6,7 @@ gain, up to ``max_gain`` (so the picture grows noisier, as sqrt(gain) for shot n
 output level); when the light rises it shortens the exposure again. It does so with a lag,
 ``ae_time_s`` (UVC webcams settle in 0.3-1 s), and does not follow a mains flicker. Its white
 balance adapts to a change of the light's colour with a lag as well, and only in part
-(:data:`handsim.world.colour.AWB_STRENGTH`). With ``auto_exposure = false`` the exposure and
+(:data:`handsim.world.chromaticity.AWB_STRENGTH`). With ``auto_exposure = false`` the exposure and
 gain stay at their nominal values and the picture darkens with the room.
 """
 
@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from handsim.world.colour import AWB_STRENGTH, WHITE_POINT_K, blackbody_rgb
+from handsim.world.chromaticity import AWB_STRENGTH, WHITE_POINT_K, blackbody_rgb
 from handsim.world.settings import CameraConfig
 
 #: The longest exposure: the frame time (a webcam that keeps its frame rate).

@@ -32,7 +32,7 @@ import numpy as np
 from handsim.errors import ScenarioError
 
 #: Skin tone end points, sRGB: both, and every mix of them, lie on the skin locus (r 0.40-0.47,
-#: g 0.30-0.32; :mod:`handsim.world.colour`).
+#: g 0.30-0.32; :mod:`handsim.world.chromaticity`).
 SKIN_LIGHT_RGB, SKIN_DARK_RGB = (236, 188, 160), (96, 62, 46)
 #: Bounds of ``lighting.gain`` that a light change is kept within.
 GAIN_RANGE = (0.1, 2.0)

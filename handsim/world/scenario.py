@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from handsim.errors import ScenarioError
-from handsim.world.colour import SKIN_LOCUS_G, SKIN_LOCUS_R, chromaticity, in_skin_locus
+from handsim.world.chromaticity import SKIN_LOCUS_G, SKIN_LOCUS_R, chromaticity, in_skin_locus
 from handsim.world.config import bounded, build, check_fields, one_of
 from handsim.world.factors import apply_factors
 from handsim.world.settings import CameraConfig, Lighting, SceneConfig

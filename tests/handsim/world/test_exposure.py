@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from handsim.world.colour import AWB_STRENGTH, WHITE_POINT_K, blackbody_rgb
+from handsim.world.chromaticity import AWB_STRENGTH, WHITE_POINT_K, blackbody_rgb
 from handsim.world.exposure import MAX_EXPOSURE, auto_exposure, lag, white_balance
 from handsim.world.settings import CameraConfig
 

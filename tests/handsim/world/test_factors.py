@@ -12,7 +12,7 @@ import handsim
 from handsim.env import HandTrackingEnv
 from handsim.errors import HandsimError, ScenarioError
 from handsim.render.labels import ARM_SKIN, CLOTHING
-from handsim.world.colour import in_skin_locus
+from handsim.world.chromaticity import in_skin_locus
 from handsim.world.factors import FACTORS, SKIN_DARK_RGB, SKIN_LIGHT_RGB
 from handsim.world.scenario import (
     QUICK_ABOVE_MPS,

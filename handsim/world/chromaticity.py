@@ -1,4 +1,5 @@
-"""Colour in the world: the skin locus every complexion lies on, and the light's colour.
+"""Chromaticity in the world: the skin locus every complexion lies on, the tints of body
+regions, and the light's colour.
 
 Skin chromaticities (r = R/(R+G+B), g = G/(R+G+B)) of every complexion fall in a narrow band,
 the skin locus (Soriano et al., "Skin detection in video under changing illumination
