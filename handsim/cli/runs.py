@@ -63,7 +63,7 @@ def _say_failures(results: dict) -> None:
 
 
 def bench(ns: argparse.Namespace) -> int:
-    from handsim.eval.bench import gate, results, tables
+    from handsim.eval.bench import gate, report, results, tables
     from handsim.eval.bench.runner import bench
 
     trackers = a.tracker_list(ns.trackers)
@@ -87,10 +87,11 @@ def bench(ns: argparse.Namespace) -> int:
                        (results.PRECISION_PNG, tables.plot_precision)):
         with outputs.atomic(out / name) as tmp:
             plot(res, tmp)
+    page = report.write(out / results.REPORT_HTML, report.bench_page(res, out))
     print(tables.table2(res))
     print(f"\n{len(res['runs'])} runs on {len(res['sequences'])} sequences in {elapsed:.1f} s; "
           f"wrote {out / results.RESULTS}, {out / results.TABLE2_PNG}, "
-          f"{out / results.PRECISION_PNG}" + (f", {junit}" if junit else ""))
+          f"{out / results.PRECISION_PNG}, {page}" + (f", {junit}" if junit else ""))
     _say_failures(res)
     comparison = gate.compare(res, baseline, ns.tolerance) if baseline else None
     if junit:
@@ -137,6 +138,7 @@ def sweep(ns: argparse.Namespace) -> int:
 
 
 def stress(ns: argparse.Namespace) -> int:
+    from handsim.eval.bench import report, results
     from handsim.eval.bench import stress as st
     from handsim.eval.bench.runner import bench
     from handsim.world.scenario import load_scenario
@@ -164,9 +166,13 @@ def stress(ns: argparse.Namespace) -> int:
              f"{ns.criterion} criterion, 95 % bands")
     with outputs.atomic(out / "stress.png") as tmp:
         st.plot(axes, table, trackers, title, tmp)
-    print(st.summary(axes, breaks, trackers))
+    text = st.summary(axes, breaks, trackers)
+    page = report.write(out / results.REPORT_HTML,
+                        report.stress_page(res, doc, text, out, "stress.png"))
+    print(text)
     _say_failures(res)
-    print(f"\nwrote {out / 'stress.json'}, {out / 'stress.png'}, {out / 'results.json'}")
+    print(f"\nwrote {out / 'stress.json'}, {out / 'stress.png'}, {out / 'results.json'}, "
+          f"{page}")
     return 0
 
 

@@ -17,9 +17,9 @@ from handsim.errors import HandsimError
 
 SCHEMA_VERSION = 3
 RESULTS = "results.json"
-#: The pictures drawn from a run's results, beside them.
-TABLE2_PNG, PRECISION_PNG = "table2.png", "precision.png"
-PICTURES = (TABLE2_PNG, PRECISION_PNG)
+#: The pictures and the report drawn from a run's results, beside them.
+TABLE2_PNG, PRECISION_PNG, REPORT_HTML = "table2.png", "precision.png", "report.html"
+PICTURES = (TABLE2_PNG, PRECISION_PNG, REPORT_HTML)
 #: What a run record must hold, and the type of each value.
 RUN_KEYS = {"sequence": str, "type": str, "tracker": str, "frames": int, "start": int,
             "tracked_frames": int, "judged_frames": int, "on_hand_fraction": float,

@@ -6,6 +6,9 @@ are written to ``results.json`` as soon as it finishes, atomically, and ``resume
 runs already there. Scores depend only on the scenario files, the seeds and the trackers'
 parameters, never on the number of processes or the executor
 (:mod:`~handsim.eval.bench.executors`); ``ms_per_frame`` is a measurement and varies.
+Each job also draws, in its worker, a strip and a clip of every run that lost the hand
+(:mod:`~handsim.eval.bench.failure_strips`); they are written into ``failures/`` as the job
+finishes, so a resumed run keeps them.
 """
 
 from __future__ import annotations
@@ -15,7 +18,7 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 from handsim.errors import HandsimError
-from handsim.eval.bench import executors, paper, results
+from handsim.eval.bench import executors, failure_strips, paper, results
 from handsim.eval.bench.results import RESULTS
 from handsim.eval.formats.outputs import atomic
 from handsim.eval.scoring import stats
@@ -67,10 +70,16 @@ def sequence_entries(scenarios: Sequence[Scenario], seeds: int = 1) -> list[dict
              "seeds": [(s.seed + k) % (MAX_SEED + 1) for k in range(seeds)]} for s in scenarios]
 
 
-def run_job(job: tuple) -> list[dict]:
-    """One unit of work: a sequence x seed, every tracker in lockstep (picklable for workers)."""
+def run_job(job: tuple) -> tuple[list[dict], dict[str, bytes]]:
+    """One unit of work: a sequence x seed, every tracker in lockstep (picklable for workers).
+
+    Its runs, and the failure strips and clips of those that lost the hand (file name: bytes,
+    made here, where the frames are, and written by the process that holds the results).
+    """
     spec, seed, trackers, params, criterion = job
-    return run_sequence(spec, trackers, params, seed, criterion)
+    log = failure_strips.FrameLog()
+    runs = run_sequence(spec, trackers, params, seed, criterion, observer=log)
+    return runs, failure_strips.pictures(runs, log)
 
 
 def assemble(suite: str, trackers: Sequence[str], sequences: list[dict], runs: list[dict],
@@ -149,6 +158,7 @@ def bench(suite: str | Sequence[Scenario] = "quick",
     if force:  # the replaced run's pictures must not stand beside the new results
         for stale in (RESULTS, *results.PICTURES):
             (out / stale).unlink(missing_ok=True)
+        failure_strips.clear(out)
     done = {(r["sequence"], r.get("seed"), r["tracker"]) for r in runs}
     todo = []
     for spec, s, entry in zip(specs, scenarios, sequences, strict=True):
@@ -162,7 +172,8 @@ def bench(suite: str | Sequence[Scenario] = "quick",
     write_json(path, assemble(label, trackers, sequences, runs, params, criterion))
     # Longest first, so that the last job to finish is a short one.
     todo.sort(key=lambda job: -frames_of[_key(job[0])])
-    for job, new in executors.run(run_job, todo, executor, jobs, address):
+    for job, (new, pictures) in executors.run(run_job, todo, executor, jobs, address):
+        failure_strips.write(out, new, pictures)
         runs += new
         write_json(path, assemble(label, trackers, sequences, runs, params, criterion))
         if progress:

@@ -5,12 +5,17 @@ all trackers in turn. A user's tracker (a plugin or an import path) that cannot 
 the protocol or raises is not a crash of the bench: its run on that sequence is recorded as
 failed (``failed``: one line saying why, ``tracked_frames`` 0) and the others go on. A built-in
 tracker that raises is a bug here, and raises.
+
+An ``observer`` may watch the run as it goes (the bench's failure strips keep a thumbnail of
+each frame and every tracker's output): it is shown each frame with the environment, and each
+tracker's result; it never changes a score.
 """
 
 from __future__ import annotations
 
 import time
 from collections.abc import Mapping, Sequence
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -21,6 +26,17 @@ from handsim.render.ground_truth import CRITERIA
 #: Every run is scored by both criteria (:data:`handsim.render.ground_truth.CRITERIA`);
 #: ``hull``, what a person judging by eye counts as on the hand, is the bench's default.
 DEFAULT_CRITERION = "hull"
+
+
+class Observer(Protocol):
+    """What :func:`run_sequence` shows a watcher: every frame, then every tracker's result."""
+
+    def frame(self, k: int, obs: np.ndarray, info: Mapping[str, Any], env: Any) -> None:
+        """Frame ``k`` as the trackers see it, its ``info`` and the environment showing it."""
+
+    def output(self, name: str, k: int, result: Any) -> None:
+        """Tracker ``name``'s :class:`tracker.TrackResult` for frame ``k`` (its start box at
+        the first frame)."""
 
 
 def check_trackers(names: Sequence[str], params: Mapping[str, dict] | None = None) -> None:
@@ -61,9 +77,10 @@ def failure(name: str, exc: BaseException) -> str:
 
 
 def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] | None = None,
-                 seed: int | None = None, criterion: str = DEFAULT_CRITERION) -> list[dict]:
+                 seed: int | None = None, criterion: str = DEFAULT_CRITERION,
+                 observer: Observer | None = None) -> list[dict]:
     """Render one sequence (a scenario name, path or object; ``seed`` default: the scenario's)
-    and score each tracker on it; one run dict per tracker.
+    and score each tracker on it; one run dict per tracker. ``observer`` watches it run.
 
     Each run is scored by both criteria (``criteria``: ``hull`` and ``mask``); its top-level
     ``tracked_frames``, ``judged_frames``, ``on_hand_fraction``, ``lost_at`` and
@@ -99,12 +116,17 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
         visible[k], over_face[k] = info["hand_visible_fraction"], info["over_face"]
         speed[k], light[k] = float(np.hypot(*info["hand_velocity"])), info["light_gain"]
         posture.append(info["posture"])
+        if observer is not None:
+            observer.frame(k, obs, info, env)
         if start is None:
             if visible[k] >= 1.0:
                 start = k
                 box = tuple(int(v) for v in info["hand_bbox"])
                 for name, t in list(made.items()):
-                    if _guard(made, failed, name, k, t.init, obs, box) is not None:
+                    r = _guard(made, failed, name, k, t.init, obs, box)
+                    if r is not None:
+                        if observer is not None:
+                            observer.output(name, k, r)
                         out[name]["c"][k] = truth[k]
                         for c in CRITERIA:
                             out[name][c][k] = True
@@ -115,6 +137,8 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
             out[name]["s"] += time.perf_counter() - t0
             if r is not None:
                 out[name]["c"][k], out[name]["lost"][k] = r.centroid, r.lost
+                if observer is not None:
+                    observer.output(name, k, r)
         names = list(made)
         points = np.array([out[name]["c"][k] for name in names]).reshape(-1, 2)
         for c in CRITERIA:
