@@ -1,4 +1,4 @@
-"""``handtrack track``, ``score`` and ``record-plate``: a camera, a video or a folder, live."""
+"""``handtrack track``, ``score`` and ``record-plate``: a camera, a stream, a video or a folder."""
 
 from __future__ import annotations
 
@@ -10,20 +10,40 @@ from handsim.cli import args as a
 from handsim.errors import HandsimError
 from handsim.eval.formats import outputs
 
+SOURCE_HELP = ("0, /dev/video0, http://camera/video.mjpg (MJPEG), rtsp://camera/stream, clip.mp4 "
+               "or frames_dir/")
 SCORE_KEYS = ("sequence", "tracker", "criterion", "frames", "start", "tracked_frames",
               "judged_frames", "on_hand_fraction", "precision_20px", "mean_center_error_px",
               "ms_per_frame", "lost_at", "lost_cause")
 
 
+def _say(line: str) -> None:
+    print(line, flush=True)
+
+
+def _source_path(spec: str) -> Path | None:
+    """The source as a path to keep outputs off, or None (a URL, a camera, nothing there)."""
+    from tracker.live.stream import is_url
+
+    return None if is_url(spec) or not Path(spec).exists() else Path(spec)
+
+
+def reconnect_attempts(text: str) -> int:
+    """``--reconnect``: a whole number of attempts, 0 or more."""
+    if not text.isdigit():
+        raise argparse.ArgumentTypeError(f"must be a whole number >= 0 (attempts), got {text!r}")
+    return int(text)
+
+
 def track(ns: argparse.Namespace) -> int:
     from tracker.live.loop import parse_init, track
     from tracker.live.sources import SourceError
+    from tracker.live.stream import Reconnect
 
-    source = Path(ns.source)
     outs = {"--out": outputs.output_file("--out", ns.out),
             "--video": ns.video and outputs.output_file("--video", ns.video, (".mp4",))}
     augment = Path(ns.augment) if ns.augment else None
-    outputs.check_distinct({"--source": source if source.exists() else None,
+    outputs.check_distinct({"--source": _source_path(ns.source),
                             "--augment": augment if augment and augment.is_file() else None},
                            outs)
     params = a.tracker_params(ns.params, [ns.tracker], single=True).get(ns.tracker, {})
@@ -32,12 +52,13 @@ def track(ns: argparse.Namespace) -> int:
         if ns.augment and ns.init != "auto":
             raise HandsimError("--augment starts the tracker on the simulated hand's true box;"
                                " leave out --init")
+        reconnect = Reconnect(attempts=ns.reconnect)
         view = _view(ns)
         try:
             if ns.augment:
-                return _augmented(ns, outs, params, view)
+                return _augmented(ns, outs, params, view, reconnect)
             summary = track(ns.source, outs["--out"], ns.tracker, init, outs["--video"],
-                            view, params=params, announce=lambda s: print(s, flush=True))
+                            view, params=params, announce=_say, reconnect=reconnect)
         finally:
             if view is not None:
                 view.close()
@@ -61,7 +82,7 @@ def _view(ns: argparse.Namespace):
     return view
 
 
-def _augmented(ns: argparse.Namespace, outs: dict, params: dict, view) -> int:
+def _augmented(ns: argparse.Namespace, outs: dict, params: dict, view, reconnect) -> int:
     """``track --augment``: the scenario's hand over the source, scored against exact truth."""
     import cv2
 
@@ -70,22 +91,29 @@ def _augmented(ns: argparse.Namespace, outs: dict, params: dict, view) -> int:
     from handsim.world.scenario import load_scenario
     from tracker.live.sources import open_source
 
+    def say(line: str) -> None:
+        _say(line)
+        if view is not None:
+            view.update(note=line)
+
     scenario = load_scenario(ns.augment)
-    src = open_source(ns.source)
+    src = open_source(ns.source, reconnect, say)
     writer = partial = None
     try:
         print(src.describe(), flush=True)
         publish = []
         if view is not None:
-            publish.append(view.publish)
+            view.update(tracker=ns.tracker, source=f"{scenario.name} over {src.describe()}")
+            publish.append(lambda img, status: view.publish(img, **status))
         if outs["--video"] is not None:
             partial = outs["--video"].with_name(f".{outs['--video'].stem}.partial.mp4")
             writer = open_video(partial, src.fps, (640, 480))
-            publish.append(lambda img: writer.write(cv2.cvtColor(img, cv2.COLOR_RGB2BGR)))
+            publish.append(lambda img, status: writer.write(cv2.cvtColor(img,
+                                                                         cv2.COLOR_RGB2BGR)))
         run = augment(src.frames(), src.fps, src.describe(), scenario, outs["--out"],
                       ns.tracker, params, ns.seed,
-                      (lambda img: [f(img) for f in publish]) if publish else None,
-                      realtime=view is not None and src.kind != "camera")
+                      (lambda img, status: [f(img, status) for f in publish]) if publish
+                      else None, realtime=view is not None and not src.live)
         if writer is not None:
             writer.release()
             writer = None
@@ -98,8 +126,9 @@ def _augmented(ns: argparse.Namespace, outs: dict, params: dict, view) -> int:
             partial.unlink(missing_ok=True)
     lost = "never lost" if run["lost_at"] is None else f"lost at frame {run['lost_at']} " \
         f"({run['lost_cause']})"
-    print(f"{scenario.name} over {src.name}: {run['frames']} frames"
-          f"{' (interrupted)' if run['interrupted'] else ''}; {ns.tracker} tracked "
+    end = " (interrupted)" if run["interrupted"] else \
+        ("" if src.ended == "source ended" else f" ({src.ended})")
+    print(f"{scenario.name} over {src.name}: {run['frames']} frames{end}; {ns.tracker} tracked "
           f"{run['tracked_frames']} frames from frame {run['start']}, {lost}; on the hand in "
           f"{run['on_hand_fraction']:.1%} of judged frames, precision at 20 px "
           f"{run['precision_20px']:.2f}; wrote {outs['--out']}"
@@ -128,12 +157,11 @@ def record_plate(ns: argparse.Namespace) -> int:
     from tracker.live.sources import SourceError, open_source
 
     out = outputs.empty_folder("--out", ns.out)
-    source = Path(ns.source)
-    outputs.check_distinct({"--source": source if source.exists() else None}, {"--out": out})
+    outputs.check_distinct({"--source": _source_path(ns.source)}, {"--out": out})
     if out.is_dir():
         out.rmdir()  # empty: the finished recording is renamed onto its name
-    try:
-        src = open_source(ns.source)
+    try:  # a stream that drops is reconnected, as by track; the recording goes on
+        src = open_source(ns.source, announce=_say)
     except SourceError as exc:
         raise HandsimError(str(exc)) from None
     try:
@@ -156,8 +184,8 @@ def record_plate(ns: argparse.Namespace) -> int:
 def add_parsers(sub) -> None:
     import tracker
 
-    t = sub.add_parser("track", help="track a camera, a video or a folder of images")
-    t.add_argument("--source", required=True, help="0, /dev/video0, clip.mp4 or frames_dir/")
+    t = sub.add_parser("track", help="track a camera, a network stream, a video or images")
+    t.add_argument("--source", required=True, help=SOURCE_HELP)
     t.add_argument("--tracker", default=tracker.DEFAULT,
                    help=f"a tracker name or import path (default: {tracker.DEFAULT})")
     t.add_argument("--params", default=None, help='its parameters as JSON: \'{"n_nby": 15}\'')
@@ -169,12 +197,16 @@ def add_parsers(sub) -> None:
                    "is the plate) and score the tracker on it against exact truth")
     t.add_argument("--seed", type=a.seed, default=None,
                    help="with --augment: the episode seed (default: the scenario's)")
-    t.add_argument("--view", action="store_true", help="serve a live view over HTTP")
+    t.add_argument("--reconnect", type=reconnect_attempts, default=6, metavar="N",
+                   help="a stream URL that drops is reopened up to N times, waiting 0.5 s, "
+                   "then twice as long each time, at most 8 s (default: 6; 0: end at a drop)")
+    t.add_argument("--view", action="store_true",
+                   help="serve a live view over HTTP: the stream and the run's status")
     t.add_argument("--host", default="127.0.0.1", help="view address (default: loopback)")
     t.add_argument("--port", type=a.port, default=8765, help="view port (default: 8765)")
     t.set_defaults(func=track)
     r = sub.add_parser("record-plate", help="record a plate: you at your desk, no hand in view")
-    r.add_argument("--source", required=True, help="0, /dev/video0, clip.mp4 or frames_dir/")
+    r.add_argument("--source", required=True, help=SOURCE_HELP)
     r.add_argument("--seconds", type=a.positive_seconds, default=10.0,
                    help="how long to record (default: 10)")
     r.add_argument("--out", required=True, help="a new folder for the frames (PNG)")

@@ -1,10 +1,10 @@
-"""Tracking a live camera, a video file or a folder of images, writing the trajectory as it goes.
+"""Tracking a camera, a network stream, a video file or a folder, writing the trajectory as it goes.
 
 One CSV row per frame, ``frame,t_ms,cx,cy,x,y,w,h,lost,n_points``, flushed as it is written so
 that an interrupted run keeps every row it produced. ``t_ms`` is the frame's time: wall clock
-since the first frame for a camera, frame number / fps for files. With a live view, files play
-at their own frame rate (without one they run as fast as the tracker goes). While the tracker
-waits for a hand (``init="auto"``) the position fields are empty and ``lost`` is 1.
+since the first frame for a camera or a stream, frame number / fps for files. With a live view,
+files play at their own frame rate (without one they run as fast as the tracker goes). While
+the tracker waits for a hand (``init="auto"``) the position fields are empty and ``lost`` is 1.
 """
 
 from __future__ import annotations
@@ -22,6 +22,8 @@ from tracker.api import MIN_FRAME_PX, check_box
 from tracker.live.autostart import AutoStart
 from tracker.live.draw import annotate
 from tracker.live.sources import SourceError, open_source
+from tracker.live.status import frame_status
+from tracker.live.stream import Reconnect
 
 HEADER = ("frame", "t_ms", "cx", "cy", "x", "y", "w", "h", "lost", "n_points")
 
@@ -33,9 +35,10 @@ class Summary:
     tracked: int
     ms_per_frame: float
     interrupted: bool
+    ended: str = "source ended"  # why the frames stopped, when not interrupted
 
     def line(self) -> str:
-        end = "interrupted" if self.interrupted else "source ended"
+        end = "interrupted" if self.interrupted else self.ended
         return (f"{self.frames} frames ({end}), {self.tracked} tracked, "
                 f"{self.ms_per_frame:.2f} ms/frame tracker time")
 
@@ -51,18 +54,27 @@ def _row(frame: int, t_ms: float, result, waiting: bool) -> list[str]:
 
 def track(source: str, out: Path, tracker: str = registry.DEFAULT, init: str | tuple = "auto",
           video: Path | None = None, view: object = None, params: dict | None = None,
-          announce=print) -> Summary:
+          announce=print, reconnect: Reconnect | None = None) -> Summary:
     """Run ``tracker`` on ``source``; ``view`` is a :class:`tracker.live.view.ViewServer` or None.
 
     Raises ``SourceError`` or ``ValueError`` (one line each) before any file is created. The
     CSV is written in place as frames come (to be read while running); the annotated video
-    under a temporary name, renamed to ``video`` when the run ends.
+    under a temporary name, renamed to ``video`` when the run ends. A stream that drops is
+    reopened as ``reconnect`` says, each attempt announced (and shown on the view's page).
     """
     t = registry.make(tracker, **(params or {}))
-    src = open_source(source)
+
+    def say(line: str) -> None:
+        announce(line)
+        if view is not None:
+            view.update(note=line)
+
+    src = open_source(source, reconnect, say)
     partial = None
     try:
         announce(src.describe())
+        if view is not None:
+            view.update(tracker=tracker, source=src.describe())
         size = src.size
         if min(size) < MIN_FRAME_PX:
             raise SourceError(f"{src.name} is {size[0]}x{size[1]}: trackers need frames of at "
@@ -114,7 +126,7 @@ def _loop(src, t, out: Path, auto, start_box, writer, view) -> Summary:
                         raise SourceError(f"frame {frames} is {frame.shape[1]}x"
                                           f"{frame.shape[0]}, the source started at "
                                           f"{src.size[0]}x{src.size[1]}")
-                    t_ms = ((time.perf_counter() - t0) * 1e3 if src.kind == "camera"
+                    t_ms = ((time.perf_counter() - t0) * 1e3 if src.live
                             else frames / src.fps * 1e3)
                     c0 = time.perf_counter()
                     if waiting:
@@ -139,8 +151,8 @@ def _loop(src, t, out: Path, auto, start_box, writer, view) -> Summary:
                         if writer is not None:
                             writer.write(cv2.cvtColor(img, cv2.COLOR_RGB2BGR))
                         if view is not None:
-                            view.publish(img)
-                            if src.kind != "camera":  # play files at their own pace
+                            view.publish(img, **frame_status(frames, result, waiting))
+                            if not src.live:  # play files at their own pace
                                 lag = frames / src.fps - (time.perf_counter() - t0)
                                 if lag > 0:
                                     time.sleep(lag)
@@ -149,7 +161,8 @@ def _loop(src, t, out: Path, auto, start_box, writer, view) -> Summary:
     finally:
         if writer is not None:
             writer.release()
-    return Summary(src.name, frames, tracked, spent / max(frames, 1) * 1e3, interrupted)
+    return Summary(src.name, frames, tracked, spent / max(frames, 1) * 1e3, interrupted,
+                   src.ended)
 
 
 def parse_init(text: str) -> str | tuple[float, float, float, float]:

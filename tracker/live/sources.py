@@ -1,22 +1,24 @@
-"""Frame sources for live tracking: a camera, a video file, or a folder of images.
+"""Frame sources for live tracking: a camera, a network stream, a video file, or a folder.
 
 Every source yields RGB uint8 frames (converted once, from OpenCV's BGR). A camera is asked for
-640x480 at 30 fps, the paper's webcam; what it actually delivers is reported. Opening a source
-that is not there raises ``SourceError`` with one line saying what is wrong.
+640x480 at 30 fps, the paper's webcam; what it actually delivers is reported. A network camera
+is an ``http://`` (MJPEG) or ``rtsp://`` URL, reconnected when it drops
+(:mod:`tracker.live.stream`). Opening a source that is not there raises ``SourceError`` with
+one line saying what is wrong.
 """
 
 from __future__ import annotations
 
-import contextlib
-import os
 import re
-import sys
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
 import cv2
 import numpy as np
+
+from tracker.live.capture import SourceError, quiet_open
+from tracker.live.stream import Reconnect, Stream, is_url
 
 #: The paper's webcam mode.
 CAMERA_SIZE, CAMERA_FPS = (640, 480), 30.0
@@ -25,28 +27,41 @@ IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp")
 CAMERA_RETRIES = 5
 
 
-class SourceError(ValueError):
-    """A source that cannot be opened or read."""
-
-
 @dataclass
 class Source:
     """An opened source: iterate it for RGB frames; ``describe`` says what it is."""
 
-    kind: str  # "camera", "video" or "folder"
+    kind: str  # "camera", "stream", "video" or "folder"
     name: str
     size: tuple[int, int]  # (w, h) of the first frame
     fps: float
     _cap: cv2.VideoCapture | None = None
     _files: list[Path] | None = None
     _first: np.ndarray | None = None
+    _stream: Stream | None = None
+    fps_note: str = ""  # how the rate is known, when not from the source
+
+    @property
+    def live(self) -> bool:
+        """A camera or a stream: frames come in real time, timed by the wall clock."""
+        return self.kind in ("camera", "stream")
+
+    @property
+    def ended(self) -> str:
+        """Why the frames stopped: ``source ended``, or what became of a stream."""
+        return self._stream.ended if self._stream is not None else "source ended"
 
     def describe(self) -> str:
         w, h = self.size
-        return f"{self.kind} {self.name}: {w}x{h} at {self.fps:g} fps"
+        return f"{self.kind} {self.name}: {w}x{h} at {self.fps:g} fps{self.fps_note}"
 
     def frames(self) -> Iterator[np.ndarray]:
-        """RGB frames until the source ends (a camera: until it stops delivering)."""
+        """RGB frames until the source ends (a camera: until it stops delivering; a stream:
+        until it cannot be reconnected)."""
+        if self._stream is not None:
+            for bgr in self._stream.frames():
+                yield cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
+            return
         if self._first is not None:
             first, self._first = self._first, None
             yield first
@@ -68,6 +83,8 @@ class Source:
     def close(self) -> None:
         if self._cap is not None:
             self._cap.release()
+        if self._stream is not None:
+            self._stream.close()
 
 
 def _read_image(path: Path) -> np.ndarray:
@@ -77,8 +94,15 @@ def _read_image(path: Path) -> np.ndarray:
     return cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
 
 
-def open_source(spec: str) -> Source:
-    """Open ``0`` / ``/dev/video0`` (camera), ``clip.mp4`` (video) or ``frames/`` (folder)."""
+def open_source(spec: str, reconnect: Reconnect | None = None,
+                announce: Callable[[str], None] = print) -> Source:
+    """Open ``0`` / ``/dev/video0`` (camera), ``http://...`` / ``rtsp://...`` (a network
+    camera; ``reconnect`` says how it is reopened after a drop, ``announce`` gets a line per
+    attempt), ``clip.mp4`` (video) or ``frames/`` (folder)."""
+    if is_url(spec):
+        stream = Stream(spec, reconnect, announce)
+        return Source("stream", stream.name, stream.size, stream.fps, _stream=stream,
+                      fps_note="" if stream.fps_given else " (assumed: the stream sends none)")
     path = Path(spec)
     if re.fullmatch(r"\d+", spec) or spec.startswith("/dev/video"):
         return _camera(int(spec) if spec.isdigit() else spec)
@@ -91,9 +115,10 @@ def open_source(spec: str) -> Source:
                       _files=files, _first=first)
     if not path.exists():
         raise SourceError(f"source {spec!r} does not exist: give a camera index (0), a device "
-                          "(/dev/video0), a video file or a folder of images")
-    cap, ok, bgr = _quiet_open(str(path))
-    if not ok or bgr is None:
+                          "(/dev/video0), a stream URL (http://..., rtsp://...), a video file "
+                          "or a folder of images")
+    cap, ok, bgr = quiet_open(str(path))
+    if not ok:
         cap.release()
         raise SourceError(f"cannot read video {spec}: not a video OpenCV can decode, or corrupt")
     fps = cap.get(cv2.CAP_PROP_FPS) or CAMERA_FPS
@@ -101,38 +126,8 @@ def open_source(spec: str) -> Source:
                   _first=cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB))
 
 
-@contextlib.contextmanager
-def _quiet_stderr() -> Iterator[None]:
-    """Silence file descriptor 2 (FFmpeg and V4L2 write there from C) for a moment."""
-    sys.stderr.flush()
-    saved = os.dup(2)
-    devnull = os.open(os.devnull, os.O_WRONLY)
-    try:
-        os.dup2(devnull, 2)
-        yield
-    finally:
-        os.dup2(saved, 2)
-        os.close(saved)
-        os.close(devnull)
-
-
-def _quiet_open(index: int | str) -> tuple[cv2.VideoCapture, bool, np.ndarray | None]:
-    """Open and read the first frame without the backends' own messages on stderr: the error,
-    if any, is ours to say in one line."""
-    logging = cv2.utils.logging
-    level = logging.getLogLevel()
-    logging.setLogLevel(logging.LOG_LEVEL_SILENT)
-    try:
-        with _quiet_stderr():
-            cap = cv2.VideoCapture(index)
-            ok, bgr = cap.read() if cap.isOpened() else (False, None)
-        return cap, ok, bgr
-    finally:
-        logging.setLogLevel(level)
-
-
 def _camera(index: int | str) -> Source:
-    cap, ok, bgr = _quiet_open(index)
+    cap, ok, bgr = quiet_open(index)
     if not cap.isOpened():
         raise SourceError(f"no camera at {index!r}: check the index (0, 1, ...) or device path, "
                           "and that no other program holds it")
@@ -146,3 +141,6 @@ def _camera(index: int | str) -> Source:
     fps = cap.get(cv2.CAP_PROP_FPS) or CAMERA_FPS
     return Source("camera", str(index), (bgr.shape[1], bgr.shape[0]), float(fps), _cap=cap,
                   _first=cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB))
+
+
+__all__ = ["Source", "SourceError", "open_source", "is_url", "Reconnect"]

@@ -27,6 +27,7 @@ from handsim.io.face_finder import FaceCascade
 from handsim.io.plate import measure_plate
 from handsim.io.video import fit_frame
 from handsim.world.scenario import Scenario
+from tracker.live.status import frame_status
 
 #: The camera's first this many seconds are the plate the hand is matched to.
 CALIBRATE_S = 1.0
@@ -58,12 +59,13 @@ class LiveFace:
 
 def augment(frames: Iterator[np.ndarray], fps: float, name: str, scenario: Scenario,
             out: Path, tracker: str, params: dict | None = None, seed: int | None = None,
-            publish: Callable[[np.ndarray], None] | None = None,
+            publish: Callable[[np.ndarray, dict], None] | None = None,
             criterion: str = DEFAULT_CRITERION, realtime: bool = False) -> dict:
     """Run ``tracker`` on ``scenario``'s hand over the RGB ``frames`` of source ``name``; write
     the per-frame CSV to ``out`` as it goes; return the run's score (the bench's keys) with
-    ``interrupted``. ``publish`` gets each annotated frame (the live view); ``realtime`` plays
-    a file source at ``fps``."""
+    ``interrupted``. ``publish`` gets each annotated frame and its status
+    (:func:`tracker.live.status.frame_status`, with whether the tracker is on the true hand)
+    for the live view; ``realtime`` plays a file source at ``fps``."""
     import tracker as registry
     from handsim.env import HandTrackingEnv
 
@@ -111,7 +113,9 @@ def augment(frames: Iterator[np.ndarray], fps: float, name: str, scenario: Scena
                 rows.writerow(_row(k, (time.perf_counter() - t0) * 1e3, result, info, hit))
                 fh.flush()
                 if publish is not None:
-                    publish(_annotate(obs, env, result, hit, k, scenario.name))
+                    on_true = None if hit is None else bool(rec.on_hand[k])
+                    publish(_annotate(obs, env, result, hit, k, scenario.name),
+                            frame_status(k + 1, result, start is None, on_true))
                 if realtime:
                     lag = (k + 1) / fps - (time.perf_counter() - t0)
                     if lag > 0:

@@ -7,7 +7,6 @@ import json
 import signal
 import subprocess
 import sys
-import time
 import urllib.request
 from pathlib import Path
 
@@ -16,21 +15,10 @@ import numpy as np
 import pytest
 
 from handsim.cli import main
+from tests.tracker.live.live_run import until
 from tracker.live.loop import HEADER, track
+from tracker.live.status import LOST, ON_HAND, WAITING, FrameRate, frame_status
 from tracker.live.view import ViewServer
-
-SCENARIO = 'frames = 45\nseed = 2\nperson = "wei"\nsleeves = "short"\n'
-
-
-@pytest.fixture(scope="module")
-def rendered(tmp_path_factory):
-    """A short simulator clip as mp4, lossless frames, truth CSV and masks."""
-    d = tmp_path_factory.mktemp("clip")
-    (d / "s.toml").write_text(SCENARIO)
-    assert main(["render", str(d / "s.toml"), "--out", str(d / "a.mp4"), "--truth",
-                 str(d / "a.csv"), "--frames", str(d / "frames"), "--masks",
-                 str(d / "m.npz")]) == 0
-    return d
 
 
 def _rows(path: Path) -> list[list[str]]:
@@ -81,15 +69,24 @@ def test_auto_start_waits_for_a_still_hand_in_the_box(tmp_path):
     assert summary.frames == 40 and summary.tracked == 40 - started
 
 
-def test_the_view_server_answers_with_a_jpeg_frame():
+def test_the_view_server_answers_with_a_jpeg_frame_and_the_status():
     server = ViewServer(port=0)
     try:
-        server.publish(np.full((48, 64, 3), 128, np.uint8))
+        server.update(tracker="fof", source="video a.mp4: 64x48 at 30 fps")
+        for k in range(3):
+            server.publish(np.full((48, 64, 3), 128, np.uint8), frames=k + 1, state=ON_HAND)
         with urllib.request.urlopen(server.url + "/frame.jpg", timeout=5) as r:
             body = r.read()
             assert r.headers["Content-Type"] == "image/jpeg" and body[:2] == b"\xff\xd8"
         with urllib.request.urlopen(server.url + "/", timeout=5) as r:
-            assert b'<img src="/stream"' in r.read()
+            page = r.read()
+            assert b'<img src="/stream"' in page and b'fetch("/status.json"' in page
+            assert b"http" not in page  # every resource from this server: none from outside
+        with urllib.request.urlopen(server.url + "/status.json", timeout=5) as r:
+            assert r.headers["Content-Type"] == "application/json"
+            got = json.loads(r.read())
+        assert got["tracker"] == "fof" and got["frames"] == 3 and got["state"] == ON_HAND
+        assert got["source"].startswith("video a.mp4") and got["fps"] > 0
         with urllib.request.urlopen(server.url + "/stream", timeout=5) as r:
             assert r.headers["Content-Type"].startswith("multipart/x-mixed-replace")
             assert b"Content-Type: image/jpeg" in r.read(200)
@@ -97,6 +94,32 @@ def test_the_view_server_answers_with_a_jpeg_frame():
         server.close()
 
 
+def test_the_frame_rate_is_measured_over_the_last_second():
+    rate = FrameRate()
+    for k in range(31):  # 30 intervals of 1/30 s
+        rate.tick(100.0 + k / 30)
+    assert rate.fps(now=101.0) == pytest.approx(30.0, rel=0.05)
+    assert rate.fps(now=103.0) == 0.0  # the frames stopped coming
+
+
+def test_the_status_says_on_the_hand_lost_or_waiting():
+    from tracker.api import TrackResult
+
+    def result(lost, c=(10.0, 20.0)):
+        return TrackResult(centroid=np.array(c), box=(0, 0, 5, 5), points=np.zeros((0, 2)),
+                           groups=np.zeros(0, int), lost=lost)
+
+    assert frame_status(1, None, waiting=True)["state"] == WAITING
+    on = frame_status(5, result(False))
+    assert on == {"frames": 5, "state": ON_HAND, "lost": False, "has_position": True,
+                  "on_true_hand": None}
+    assert frame_status(5, result(True))["state"] == LOST
+    assert frame_status(5, result(False, (np.nan, np.nan)))["state"] == LOST
+    assert frame_status(5, result(False), on_true_hand=False)["state"] == "off the hand"
+    assert frame_status(5, result(False), on_true_hand=True)["state"] == ON_HAND
+
+
+@pytest.mark.slow
 def test_sigint_leaves_a_complete_csv(rendered, tmp_path, interruptible):
     frames = tmp_path / "long"
     frames.mkdir()
@@ -107,9 +130,7 @@ def test_sigint_leaves_a_complete_csv(rendered, tmp_path, interruptible):
     proc = interruptible([sys.executable, "-m", "handsim.cli", "track", "--source", str(frames),
                           "--init", _first_box(rendered / "a.csv"), "--out", str(out)],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and (not out.exists() or len(_rows(out)) < 21):
-        time.sleep(0.05)
+    until(lambda: out.exists() and len(_rows(out)) >= 21, "20 rows written")
     proc.send_signal(signal.SIGINT)
     stdout, stderr = proc.communicate(timeout=60)
     assert proc.returncode == 130, stderr  # as bench and sweep after Ctrl-C
@@ -146,6 +167,7 @@ def _cli(args, cwd):
                           text=True, cwd=cwd)
 
 
+@pytest.mark.slow
 def test_bad_inputs_are_one_line_errors_and_write_nothing(rendered, tmp_path):
     corrupt = tmp_path / "corrupt.mp4"
     corrupt.write_bytes(b"\x00not a video" * 100)

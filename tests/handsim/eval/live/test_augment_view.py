@@ -2,53 +2,45 @@
 
 from __future__ import annotations
 
-import shutil
-import socket
 import subprocess
 import sys
-import time
 
 import cv2
 import numpy as np
 import pytest
 
 from tests.conftest import write_plate
+from tests.tracker.live.live_run import BROWSER, browse, filled_page, free_port, status, until
 
-BROWSER = next((b for b in ("chromium", "chromium-browser", "google-chrome")
-                if shutil.which(b)), None)
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+#: Where the page shows the stream in a 700 px wide window (inside its 640x480 box, under the
+#: heading and 6 px in from each edge).
+STREAM = (slice(40, 508), slice(36, 664))
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(BROWSER is None, reason="no Chromium to load the page in")
 def test_the_augmented_view_shows_the_hand_and_its_verdict_in_a_browser(tmp_path):
-    plate, _ = write_plate(tmp_path, frames=150)
+    plate, _ = write_plate(tmp_path, frames=300)  # 9 s at 30 fps: time to look
     scenario = tmp_path / "s.toml"
-    scenario.write_text('frames = 120\nseed = 1\nperson = "mei"\n')
-    port = _free_port()
+    scenario.write_text('frames = 240\nseed = 1\nperson = "mei"\n')
+    port = free_port()
     run = subprocess.Popen([sys.executable, "-m", "handsim.cli", "track", "--source",
                             str(plate), "--augment", str(scenario), "--out",
                             str(tmp_path / "t.csv"), "--view", "--port", str(port)],
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    view = f"http://127.0.0.1:{port}"
     try:
-        assert run.stdout.readline().startswith(f"live view: http://127.0.0.1:{port}")
+        assert run.stdout.readline().startswith(f"live view: {view}")
+        # calibration first (the plate's first second), then frames at the clip's own pace
+        until(lambda: (s := status(view)) and s["on_true_hand"] is not None,
+              "the tracker started on the hand")
+        dom = filled_page(view + "/", "on_true_hand", "yes")
+        assert '<tr id="truth" hidden' not in dom  # the truth row is shown on --augment runs
+        assert 'id="state"' in dom and 'id="tracker"' in dom
         shot = tmp_path / "view.png"
-        for _ in range(8):  # calibration first, then frames at the clip's own pace: on a busy
-            time.sleep(1.5)  # machine the first frame can take several seconds to arrive
-            subprocess.run([BROWSER, "--headless", "--no-sandbox", "--disable-gpu",
-                            "--hide-scrollbars", "--window-size=700,600", "--timeout=3000",
-                            f"--screenshot={shot}", f"http://127.0.0.1:{port}/"],
-                           capture_output=True, timeout=60)
-            img = cv2.imread(str(shot))
-            assert img is not None
-            frame = img[60:540, 30:670]  # the stream, under the page's heading
-            if np.mean(np.abs(frame.astype(int) - 0x22).sum(axis=2) > 30) > 0.9:
-                break
-        assert np.mean(np.abs(frame.astype(int) - 0x22).sum(axis=2) > 30) > 0.9
+        browse(view + "/", screenshot=shot)
+        frame = cv2.imread(str(shot))[STREAM]
+        assert np.mean(np.abs(frame.astype(int) - 0x22).sum(axis=2) > 30) > 0.9  # a picture
         green = (frame[..., 1] > 200) & (frame[..., 0] < 80) & (frame[..., 2] < 80)
         assert np.count_nonzero(green) > 100  # the truth outline and the "ON the hand" verdict
     finally:
