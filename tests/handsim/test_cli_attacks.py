@@ -243,6 +243,7 @@ def test_resume_refuses_runs_with_impossible_values(tmp_path, capsys):
     assert path.read_bytes() == saved
 
 
+@pytest.mark.slow
 def test_list_into_a_closed_pipe_is_quiet():
     proc = subprocess.run(f"{sys.executable} -m handsim.cli list | head -1", shell=True,
                           capture_output=True, text=True, timeout=120)

@@ -4,15 +4,23 @@ from __future__ import annotations
 
 import csv
 import json
-import subprocess
-import sys
 
 import cv2
+import helpers
 import pytest
 
 from handsim.cli import main
 from handsim.eval.live.augment import HEADER
-from tests.conftest import write_plate
+
+#: quick/101 (the hand crossing the face, quickly) cut to a second and a half.
+CROSSING = ('frames = 45\nseed = 6\nperson = "wei"\nsleeves = "short"\n'
+            '[motion]\nkind = "across_face"\nspeed = "quick"\n')
+
+
+def _crossing(tmp_path):
+    path = tmp_path / "crossing.toml"
+    path.write_text(CROSSING)
+    return path
 
 
 def _lines(path):
@@ -22,20 +30,21 @@ def _lines(path):
 
 def test_render_over_a_plate_writes_the_clip_and_its_truth(plate_video, tmp_path, capsys):
     out, truth = tmp_path / "a.mp4", tmp_path / "a.csv"
-    assert main(["render", "quick/101", "--plate", str(plate_video[0]), "--plate-frames",
-                 "0:19", "--out", str(out), "--truth", str(truth), "--seed", "1"]) == 0
+    assert main(["render", str(_crossing(tmp_path)), "--plate", str(plate_video[0]),
+                 "--plate-frames", "0:19", "--out", str(out), "--truth", str(truth), "--seed",
+                 "1"]) == 0
     rows = _lines(truth)
-    assert len(rows) == 301 and sum(float(r[7]) > 0 for r in rows[1:]) > 200
-    assert "quick/101" in capsys.readouterr().out
+    assert len(rows) == 46 and sum(float(r[7]) > 0 for r in rows[1:]) > 30
+    assert "crossing" in capsys.readouterr().out
 
 
 def test_bench_over_a_plate_is_its_own_run(plate_video, tiny_suite, tmp_path, capsys):
-    suite = tiny_suite("ab", 20)
+    suite = tiny_suite("a", 10)
     out = tmp_path / "res"
     assert main(["bench", "--suite", str(suite), "--trackers", "camshift", "--plate",
                  str(plate_video[0]), "--out", str(out), "--jobs", "1"]) == 0
     res = json.loads((out / "results.json").read_text())
-    assert res["suite"].endswith("over plate.mp4") and len(res["runs"]) == 2
+    assert res["suite"].endswith("over plate.mp4") and len(res["runs"]) == 1
     plain = tmp_path / "plain"
     assert main(["bench", "--suite", str(suite), "--trackers", "camshift", "--out",
                  str(plain), "--jobs", "1"]) == 0
@@ -67,10 +76,10 @@ def test_record_plate_writes_frames_and_checks_them(plate_video, tmp_path, capsy
 
 def test_record_plate_warns_of_a_moving_hand(tmp_path, capsys):
     clip = tmp_path / "hand.mp4"
-    assert main(["render", "quick/101", "--out", str(clip), "--truth",
+    assert main(["render", str(_crossing(tmp_path)), "--out", str(clip), "--truth",
                  str(tmp_path / "t.csv")]) == 0
     capsys.readouterr()
-    assert main(["record-plate", "--source", str(clip), "--seconds", "3", "--out",
+    assert main(["record-plate", "--source", str(clip), "--seconds", "1.5", "--out",
                  str(tmp_path / "me")]) == 0
     assert "hand-sized skin blob moves" in capsys.readouterr().err
 
@@ -95,7 +104,8 @@ def test_record_plate_warns_of_a_moving_hand(tmp_path, capsys):
     (["record-plate", "--source", "nowhere.mp4", "--out", "me"], "does not exist"),
     (["record-plate", "--source", "PLATE", "--seconds", "0", "--out", "me"], "seconds"),
 ])
-def test_plate_mistakes_are_one_line_and_exit_2(plate_video, tmp_path, argv, says):
+def test_plate_mistakes_are_one_line_and_exit_2(plate_video, tmp_path, monkeypatch, capfd, argv,
+                                               says):
     import numpy as np
 
     wall = tmp_path / "wall"
@@ -106,15 +116,19 @@ def test_plate_mistakes_are_one_line_and_exit_2(plate_video, tmp_path, argv, say
     text.write_text("not a video")
     sub = {"PLATE": str(plate_video[0]), "WALL": str(wall), "TEXT": str(text)}
     before = plate_video[0].read_bytes()
-    p = subprocess.run([sys.executable, "-m", "handsim.cli", *[sub.get(a, a) for a in argv]],
-                       capture_output=True, text=True, cwd=tmp_path)
-    lines = p.stderr.strip().splitlines()
-    assert p.returncode == 2 and len(lines) == 1 and says in lines[0], p.stderr
+    monkeypatch.chdir(tmp_path)
+    try:
+        code = main([sub.get(a, a) for a in argv])
+    except SystemExit as exc:  # argparse's usage errors
+        code = exc.code
+    err = capfd.readouterr().err  # the file descriptor: what FFmpeg itself prints counts too
+    lines = err.strip().splitlines()
+    assert code == 2 and len(lines) == 1 and says in lines[0], err
     assert plate_video[0].read_bytes() == before
     assert not (tmp_path / "a.mp4").exists()
 
 
 def test_a_plate_folder_of_another_size_renders(tmp_path):
-    folder, _ = write_plate(tmp_path, frames=8, size=(320, 240), video=False)
-    assert main(["render", "quick/001", "--plate", str(folder), "--out",
+    folder, _ = helpers.write_plate(tmp_path, frames=8, size=(320, 240), video=False)
+    assert main(["render", str(_crossing(tmp_path)), "--plate", str(folder), "--out",
                  str(tmp_path / "a.mp4"), "--truth", str(tmp_path / "a.csv")]) == 0

@@ -63,8 +63,8 @@ def _same(a, b):
 
 
 def test_two_envs_with_one_seed_give_identical_frames_and_infos(short):
-    sc = short("quick/101", frames=101)
-    _same(_roll(HandTrackingEnv(sc), 100, 7), _roll(HandTrackingEnv(sc), 100, 7))
+    sc = short("quick/101", frames=41)
+    _same(_roll(HandTrackingEnv(sc), 40, 7), _roll(HandTrackingEnv(sc), 40, 7))
 
 
 def test_different_seeds_give_different_clips(short):
@@ -84,6 +84,7 @@ print(h.hexdigest())
 """
 
 
+@pytest.mark.slow
 def test_frames_are_identical_in_another_process():
     env = gym.make("handsim:handsim/HandTracking-v0", scenario="quick/011")
     obs, _ = env.reset(seed=5)

@@ -4,6 +4,7 @@ fast motion; colour that follows the light; a second hand passing."""
 from __future__ import annotations
 
 import numpy as np
+from helpers import DISTRACTOR, START_BOX  # the HTFOA split clip
 
 import tracker
 from tracker.api import Tracker
@@ -79,8 +80,6 @@ def test_a_hand_that_leaves_past_a_skin_coloured_chair_is_not_tracked_on_the_cha
 
 
 def test_a_group_caught_on_a_still_face_does_not_drag_the_output(synthetic):
-    from tests.tracker.test_trackers import DISTRACTOR, START_BOX  # the HTFOA split clip
-
     t = tracker.make("guided")
     frame, _ = synthetic.frame(260, 240, DISTRACTOR)
     t.init(frame, START_BOX)
@@ -110,7 +109,7 @@ def test_the_colour_model_follows_a_white_balance_drift(synthetic):
     path = [(220 + 150 * np.sin(k / 25), 260) for k in range(160)]
     adaptive = _run(synthetic, path, skins)
     assert all(_on_hand(r, m) for r, _, m in adaptive)
-    frozen = _run(synthetic, path, skins, learn_rate=0.0)
+    frozen = _run(synthetic, path[:40], skins[:40], learn_rate=0.0)  # it fails early
     assert sum(_on_hand(r, m) and not r.lost for r, _, m in frozen) < len(frozen)
 
 

@@ -104,6 +104,7 @@ PLUGIN = {
 }
 
 
+@pytest.mark.slow
 def test_an_installed_plugin_is_found_by_name_and_benched(tmp_path):
     src, site = tmp_path / "src", tmp_path / "site"
     src.mkdir()

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from helpers import DISTRACTOR, START_BOX  # the HTFOA split clip
 
 import tracker
 
@@ -21,10 +22,14 @@ def _follow(synthetic, name, path, **params):
     return out
 
 
-EASY = [(150 + 3 * k, 240 + 30 * np.sin(k / 10)) for k in range(100)]
+EASY = [(150 + 3 * k, 240 + 30 * np.sin(k / 10)) for k in range(60)]  # a period and up
+#: Every tracker; OpenCV's MIL, ten times slower than the others, only in the slow tier (the
+#: fast one follows it in test_plugins).
+EVERY = [pytest.param(n, marks=pytest.mark.slow) if n == "opencv-mil" else n
+         for n in tracker.names()]
 
 
-@pytest.mark.parametrize("name", tracker.names())
+@pytest.mark.parametrize("name", EVERY)
 def test_every_tracker_follows_a_textured_hand_over_a_plain_background(synthetic, name):
     # The guided flock's output is its hand group's median, which sits toward the palm, where
     # the features are densest: within 20 px of the mask's centroid, the others within 10.
@@ -43,15 +48,11 @@ def test_lost_when_the_hand_leaves_the_frame(synthetic, name):
     assert first >= 10  # not lost while the hand is still in view
 
 
-@pytest.mark.parametrize("name", tracker.names())
+@pytest.mark.parametrize("name", EVERY)
 def test_the_same_seed_gives_the_same_trajectory(synthetic, name):
-    a = [r.centroid for r, _ in _follow(synthetic, name, EASY[:40])]
-    b = [r.centroid for r, _ in _follow(synthetic, name, EASY[:40])]
+    a = [r.centroid for r, _ in _follow(synthetic, name, EASY[:20])]
+    b = [r.centroid for r, _ in _follow(synthetic, name, EASY[:20])]
     assert a == b
-
-
-DISTRACTOR = (300, 110, 470, 340)  # a large, still, textured skin-coloured patch (a face)
-START_BOX = (205, 130, 165, 170)  # the hand and a strip of the patch: a third of the features
 
 
 def _drag(synthetic, name):

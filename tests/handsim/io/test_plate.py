@@ -3,6 +3,7 @@ found, and clean errors for plates that cannot be one."""
 
 import dataclasses
 
+import helpers
 import numpy as np
 import pytest
 
@@ -12,7 +13,6 @@ from handsim.io.video import fit_frame
 from handsim.render.labels import FACE_SKIN
 from handsim.world.plate_track import plate_index
 from handsim.world.scenario import load_scenario
-from tests.conftest import write_plate
 
 
 def over(plate, frames=40, name="quick/101", **scene):
@@ -68,9 +68,8 @@ def _plate_labels(plate_video):
     import tomllib
 
     from handsim.world.scenario import parse_scenario
-    from tests.conftest import PLATE_SCENARIO
 
-    sc = parse_scenario(tomllib.loads(PLATE_SCENARIO.format(frames=40)), "p", "p")
+    sc = parse_scenario(tomllib.loads(helpers.PLATE_SCENARIO.format(frames=40)), "p", "p")
     env = HandTrackingEnv(sc)
     env.reset(seed=sc.seed)
     return env.ground_truth()[1]
@@ -116,7 +115,7 @@ def test_a_plate_shorter_than_the_scenario_plays_back_and_forth(plate_video):
 
 @pytest.mark.parametrize("size", [(320, 240), (960, 540)])
 def test_a_plate_of_another_size_is_fitted(tmp_path, size):
-    folder, shots = write_plate(tmp_path, frames=12, size=size, video=False)
+    folder, shots = helpers.write_plate(tmp_path, frames=12, size=size, video=False)
     env = HandTrackingEnv(over(folder, frames=12))
     assert all(f.shape == (480, 640, 3) for f in env.plate.frames)
     obs, info = env.reset(seed=0)

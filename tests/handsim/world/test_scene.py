@@ -58,8 +58,15 @@ def _skin_brightness(env, frames):
     return np.array(out)
 
 
+def _lighting_change(**camera):
+    """extra/lighting_change cut to 270 frames: the change (35-60 % of the clip) ends 1.6 s
+    before the last 60 frames, which the first 60 are compared with."""
+    s = load_scenario("extra/lighting_change").with_frames(270)
+    return dataclasses.replace(s, camera=dataclasses.replace(s.camera, **camera))
+
+
 def test_a_light_change_warms_the_skin_and_the_camera_restores_its_brightness():
-    env = HandTrackingEnv("extra/lighting_change")
+    env = HandTrackingEnv(_lighting_change())
     obs, info = env.reset(seed=0)
     b, r, exposure = [], [], []
     for frame in range(env.scenario.frames):
@@ -78,8 +85,7 @@ def test_a_light_change_warms_the_skin_and_the_camera_restores_its_brightness():
 
 
 def test_without_auto_exposure_the_light_change_darkens_the_skin_by_a_quarter():
-    s = load_scenario("extra/lighting_change")
-    s = dataclasses.replace(s, camera=dataclasses.replace(s.camera, auto_exposure=False))
+    s = _lighting_change(auto_exposure=False)
     env = HandTrackingEnv(s)
     b = _skin_brightness(env, s.frames)
     start, end = np.nanmedian(b[:60]), np.nanmedian(b[-60:])

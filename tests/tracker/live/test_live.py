@@ -13,9 +13,9 @@ from pathlib import Path
 import cv2
 import numpy as np
 import pytest
+from helpers import wait_for as until
 
 from handsim.cli import main
-from tests.tracker.live.live_run import until
 from tracker.live.loop import HEADER, track
 from tracker.live.status import LOST, ON_HAND, WAITING, FrameRate, frame_status
 from tracker.live.view import ViewServer

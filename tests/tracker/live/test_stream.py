@@ -13,9 +13,10 @@ from pathlib import Path
 import cv2
 import numpy as np
 import pytest
+from helpers import wait_for as until
+from live_view import BROWSER, browse, filled_page, free_port, status
+from mjpeg_server import MjpegServer, Play, jpegs
 
-from tests.tracker.live.live_run import BROWSER, browse, filled_page, free_port, status, until
-from tests.tracker.live.mjpeg import MjpegServer, Play, jpegs
 from tracker.live.loop import HEADER, track
 from tracker.live.status import LOST, OFF_HAND, ON_HAND, WAITING
 from tracker.live.stream import Reconnect, is_url, redact

@@ -3,24 +3,29 @@
 from __future__ import annotations
 
 import json
+import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
+from helpers import alive, children, saved_runs, wait_for
+from user_trackers import INSIDE
 
 from handsim.cli import main
 from handsim.eval.bench import tables
 from handsim.eval.bench.runner import bench
 
 TRACKERS = ["htfoa", "fof", "msepf", "camshift"]
+TESTS = Path(__file__).resolve().parents[3]  # on the path of a bench run in a subprocess
+#: A sequence no test waits for: at tens of ms a frame, it runs for minutes.
+ENDLESS = 'frames = 3000\nseed = 9\nperson = "jun"\n'
 
 
 @pytest.fixture
 def suite(tiny_suite):
-    return tiny_suite("abc", frames=40)
+    return tiny_suite("abc", frames=20)
 
 
 def _scores(results):
@@ -29,6 +34,7 @@ def _scores(results):
     return {**results, "runs": runs}
 
 
+@pytest.mark.slow  # a spawn pool: its start alone takes seconds
 def test_jobs_1_and_2_give_the_same_results(suite, tmp_path):
     one = bench(str(suite), TRACKERS, jobs=1, out=tmp_path / "one")
     two = bench(str(suite), TRACKERS, jobs=2, out=tmp_path / "two")
@@ -45,24 +51,14 @@ def test_jobs_1_and_2_give_the_same_results(suite, tmp_path):
         assert key in run
 
 
-def _wait_for_runs(out, timeout=120.0) -> None:
-    """Until a running bench has saved its first finished sequence in ``out``."""
-    deadline = time.monotonic() + timeout
-    path = out / "results.json"
-    while time.monotonic() < deadline:
-        if path.exists() and json.loads(path.read_text())["runs"]:
-            return
-        time.sleep(0.05)
-    raise AssertionError(f"no run saved in {path} within {timeout} s")
-
-
+@pytest.mark.slow
 def test_a_killed_run_resumes_and_ends_with_the_same_results(suite, tmp_path):
     full = bench(str(suite), TRACKERS, jobs=1, out=tmp_path / "full")
     out = tmp_path / "killed"
     cmd = [sys.executable, "-m", "handsim.cli", "bench", "--suite", str(suite), "--jobs", "1",
            "--trackers", ",".join(TRACKERS), "--out", str(out)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    _wait_for_runs(out)
+    wait_for(lambda: saved_runs(out), "the bench to save its first sequence")
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     partial = json.loads((out / "results.json").read_text())
@@ -96,75 +92,56 @@ def test_sweep_writes_figure3(suite, tmp_path, capsys):
     (["sweep", "htfoa", "n_nby", "0"], "HTFOAParams.n_nby must be in"),
     (["sweep", "htfoa", "wobble", "1"], "has no parameter 'wobble'"),
 ])
-def test_bad_suite_tracker_or_parameter_is_a_one_line_error(tmp_path, args, message):
-    p = subprocess.run([sys.executable, "-m", "handsim.cli", *args, "--out", str(tmp_path)],
-                       capture_output=True, text=True)
-    assert p.returncode == 2
-    lines = p.stderr.strip().splitlines()
-    assert len(lines) == 1 and message in lines[0] and "Traceback" not in p.stderr
+def test_bad_suite_tracker_or_parameter_is_a_one_line_error(tmp_path, capsys, args, message):
+    assert main([*args, "--out", str(tmp_path / "out")]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0]
+    assert not (tmp_path / "out").exists()
 
 
-def _long_suite(suite):
-    for name in ("long1", "long2", "long3"):  # the work still running when the signal lands
-        (suite / f"{name}.toml").write_text('frames = 600\nseed = 9\nperson = "jun"\n')
-
-
+@pytest.mark.slow
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["ctrl-c", "sigterm"])
 def test_ctrl_c_stops_a_parallel_bench_at_once_and_keeps_what_finished(suite, tmp_path,
                                                                      interruptible, sig):
-    _long_suite(suite)
+    (suite / "endless.toml").write_text(ENDLESS)  # longest, so first: running at the signal
     out = tmp_path / "interrupted"
     proc = interruptible([sys.executable, "-m", "handsim.cli", "bench", "--suite", str(suite),
                           "--jobs", "2", "--trackers", ",".join(TRACKERS), "--out", str(out)],
                          stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)
-    _wait_for_runs(out)
-    sent = time.monotonic()
-    proc.send_signal(sig)
-    _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130 and time.monotonic() - sent < 10
-    assert "interrupted" in err and "Traceback" not in err
-    saved = json.loads((out / "results.json").read_text())["runs"]
-    assert saved and len(saved) % len(TRACKERS) == 0  # whole sequences only
-
-
-def _children(pid: int) -> list[int]:
-    out = []
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        try:
-            fields = stat.read_text().rsplit(")", 1)[1].split()
-        except OSError:
-            continue
-        if int(fields[1]) == pid:
-            out.append(int(stat.parent.name))
-    return out
-
-
-def _alive(pid: int) -> bool:
     try:
-        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
-    except OSError:
-        return False
-    return state != "Z"
+        wait_for(lambda: saved_runs(out), "the bench to save its first sequence")
+        proc.send_signal(sig)
+        _, err = proc.communicate(timeout=60)  # bounds the test; the endless run takes minutes
+    finally:
+        proc.kill()
+    assert proc.returncode == 130
+    assert "interrupted" in err and "Traceback" not in err
+    saved = saved_runs(out)
+    assert saved and len(saved) % len(TRACKERS) == 0  # whole sequences only
+    assert "endless" not in {r["sequence"] for r in saved}  # stopped, not run to its end
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
-def test_workers_exit_when_the_bench_is_killed(suite, tmp_path):
-    for name in ("long1", "long2"):  # each would take half a minute to finish
-        (suite / f"{name}.toml").write_text('frames = 3000\nseed = 9\nperson = "jun"\n')
-    out = tmp_path / "killed"
+def test_workers_exit_when_the_bench_is_killed(tmp_path):
+    suite, inside = tmp_path / "suite", tmp_path / "inside"
+    suite.mkdir()
+    inside.mkdir()
+    for name in ("endless1", "endless2"):  # one for each worker
+        (suite / f"{name}.toml").write_text(ENDLESS)
+    path = os.pathsep.join(p for p in (str(TESTS), os.environ.get("PYTHONPATH")) if p)
+    env = {**os.environ, "PYTHONPATH": path, INSIDE: str(inside)}
     proc = subprocess.Popen([sys.executable, "-m", "handsim.cli", "bench", "--suite", str(suite),
-                             "--jobs", "2", "--out", str(out)], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL)
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and len(_children(proc.pid)) < 3:
-        time.sleep(0.1)
-    time.sleep(3)  # the workers are busy with the long sequences now
-    workers = [c for c in _children(proc.pid) if _alive(c)]
-    assert len(workers) >= 2  # the pool's workers (and the spawn resource tracker)
-    proc.send_signal(signal.SIGKILL)
-    proc.wait()
-    deadline = time.monotonic() + 3
-    while time.monotonic() < deadline and any(_alive(w) for w in workers):
-        time.sleep(0.1)
-    assert not [w for w in workers if _alive(w)]
+                             "--jobs", "2", "--trackers", "user_trackers:Announces,htfoa",
+                             "--out", str(tmp_path / "killed")], env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        busy = wait_for(lambda: len(list(inside.iterdir())) == 2 and {
+            int(p.name) for p in inside.iterdir()}, "both workers to start a sequence")
+        workers = [c for c in children(proc.pid) if alive(c)]  # and spawn's resource tracker
+        assert busy <= set(workers)
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+    wait_for(lambda: not any(alive(w) for w in workers), "the orphaned workers to exit")

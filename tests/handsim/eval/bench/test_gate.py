@@ -12,7 +12,7 @@ from handsim.cli import main
 
 @pytest.fixture
 def suite(tiny_suite):
-    return tiny_suite("ab")
+    return tiny_suite("ab", frames=15)
 
 
 def _bench(suite, out, trackers, *extra):
@@ -20,7 +20,7 @@ def _bench(suite, out, trackers, *extra):
                  *extra])
 
 
-@pytest.mark.parametrize("jobs", ["1", "2"])
+@pytest.mark.parametrize("jobs", ["1", pytest.param("2", marks=pytest.mark.slow)])  # 2: a pool
 def test_a_crashing_user_tracker_is_recorded_and_the_others_are_intact(suite, tmp_path, capsys,
                                                                       jobs):
     assert _bench(suite, tmp_path / "alone", "camshift", "--jobs", "1") == 0
@@ -38,6 +38,7 @@ def test_a_crashing_user_tracker_is_recorded_and_the_others_are_intact(suite, tm
     assert len(crashed) == 2 and all(r["tracked_frames"] == 0 and r["failed"] for r in crashed)
 
 
+@pytest.mark.slow  # two benches in workers; test_plugins makes such trackers in-process
 def test_a_user_tracker_by_import_path_is_benched_with_its_parameters(suite, tmp_path, capsys):
     path = "user_trackers:HoldStill"
     assert _bench(suite, tmp_path / "r", f"{path},camshift", "--jobs", "1") == 0
@@ -80,6 +81,7 @@ def test_the_gate_passes_on_identical_results_and_fails_on_a_regression(suite, t
     assert all(c.get("name").endswith(("seed 3", "seed 4")) for c in cases)
 
 
+@pytest.mark.slow
 def test_opencv_mil_scores_the_same_whatever_the_jobs(suite, tmp_path):
     for jobs in ("1", "2"):
         assert _bench(suite, tmp_path / jobs, "opencv-mil,camshift", "--jobs", jobs) == 0

@@ -39,9 +39,10 @@ def test_a_hand_box_at_the_face():
     assert not fd.at_face([100, 100, 50, 50], None)
 
 
+@pytest.mark.slow  # render, measure and plot: the command end to end
 def test_the_gap_of_a_clip_against_itself_is_inside(tmp_path, capsys):
     scenario = tmp_path / "s.toml"
-    scenario.write_text('frames = 40\nseed = 3\nperson = "wei"\n[motion]\nspeed = "quick"\n')
+    scenario.write_text('frames = 20\nseed = 3\nperson = "wei"\n[motion]\nspeed = "quick"\n')
     real = tmp_path / "real"
     real.mkdir()
     assert main(["render", str(scenario), "--out", str(real / "clip.mp4"), "--truth",

@@ -8,9 +8,9 @@ import sys
 import cv2
 import numpy as np
 import pytest
-
-from tests.conftest import write_plate
-from tests.tracker.live.live_run import BROWSER, browse, filled_page, free_port, status, until
+from helpers import wait_for as until
+from helpers import write_plate
+from live_view import BROWSER, browse, filled_page, free_port, status
 
 #: Where the page shows the stream in a 700 px wide window (inside its 640x480 box, under the
 #: heading and 6 px in from each edge).

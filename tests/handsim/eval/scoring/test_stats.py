@@ -15,7 +15,7 @@ from handsim.eval.scoring import stats
 
 @pytest.fixture
 def suite(tiny_suite):
-    return tiny_suite("ab")
+    return tiny_suite("ab", frames=15)
 
 
 def _runs(tracked):
@@ -75,9 +75,9 @@ def test_breaking_point_is_interpolated():
 
 def test_stress_writes_curves_and_breaking_points(tmp_path, capsys):
     base = tmp_path / "base.toml"
-    base.write_text('frames = 40\nseed = 3\nperson = "wei"\n')
+    base.write_text('frames = 12\nseed = 3\nperson = "wei"\n')
     assert main(["stress", "--trackers", "camshift", "--base", str(base), "--factor",
-                 "speed_mps=0.2:2.0:3", "--factor", "noise=1,6", "--seeds", "2", "--jobs", "2",
+                 "speed_mps=0.2:2.0:3", "--factor", "noise=1,6", "--seeds", "2", "--jobs", "1",
                  "--out", str(tmp_path / "st")]) == 0
     out = capsys.readouterr().out
     assert "falls below 50%" in out and "noise=1:" in out
@@ -89,6 +89,7 @@ def test_stress_writes_curves_and_breaking_points(tmp_path, capsys):
                  "speed_mps=0.2:9:3", "--out", str(tmp_path / "bad")]) == 2
 
 
+@pytest.mark.slow
 def test_a_local_ray_gives_the_pool_results(suite, tmp_path):
     pytest.importorskip("ray")
     pool = bench(str(suite), ["htfoa", "camshift"], jobs=2, out=tmp_path / "pool", seeds=2)
