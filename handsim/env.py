@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import functools
 import math
 from typing import Any
@@ -11,6 +12,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from handsim import episode
 from handsim.errors import HandsimError
 from handsim.io.plate import Plate, load_plate
 from handsim.render import ground_truth as gt
@@ -95,6 +97,10 @@ class HandTrackingEnv(gym.Env):
       scenario's own `scene.plate` (read once, at construction). Over a plate the still part
       of each frame is the real clip, labelled face in its face box and background elsewhere.
 
+    ## Copies
+    `copy.deepcopy(env)` and `pickle` replay the episode (:mod:`handsim.episode`): the copy goes
+    on with the same frames, info and truth, bit for bit, or is refused in one line.
+
     ## Version History
     - v0: initial version. `handsim/HandTrackingRandom-v0` is v0 with `scenario="random"`.
     """
@@ -123,6 +129,8 @@ class HandTrackingEnv(gym.Env):
         self.plate = plate if plate is not None or self.scenario.scene.plate is None \
             else load_plate(self.scenario.scene)
         self._live: tuple[np.ndarray, np.ndarray] | None = None
+        self._episode: episode.Episode | None = None
+        self._last_action: np.ndarray | None = None
 
     # -- Gymnasium API --------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
@@ -136,14 +144,7 @@ class HandTrackingEnv(gym.Env):
         if fixed is not None and not isinstance(fixed, dict):
             raise HandsimError("options['factors'] must be a dict such as {'speed_mps': 1.5}")
         super().reset(seed=seed)
-        if self.random:
-            self.scenario = sample_scenario(self.np_random, **(fixed or {}))
-        self._scene = Scene(self.scenario, self.np_random,
-                            None if self.plate is None else self.plate.track)
-        self._renderer = Renderer(self._scene, self.np_random, self.plate)
-        self._truth = None
-        self._last_action: np.ndarray | None = None
-        obs = self._observe()
+        obs = self._begin(fixed)
         info = self._info(on_hand=False, velocity=np.zeros(2))
         info["scenario_params"] = scenario_to_dict(self.scenario)
         return obs, info
@@ -158,8 +159,7 @@ class HandTrackingEnv(gym.Env):
         hit = self._contains(point, self.reward)
         self._last_action = point
         before = np.array(self._truth.centroid)
-        self._scene.advance()
-        obs = self._observe()
+        obs = self._advance()
         after = np.array(self._truth.centroid)
         velocity = after - before if np.all(np.isfinite([*before, *after])) else np.zeros(2)
         terminated = self._scene.frame >= self._scene.last_frame
@@ -192,6 +192,16 @@ class HandTrackingEnv(gym.Env):
         if self.plate is None:
             raise HandsimError("feed() needs an env over a plate (scene.plate, or plate=...)")
         self._live = (np.asarray(frame, np.uint8), np.asarray(face_box, float))
+
+    # -- copies ---------------------------------------------------------------------------------
+    def __reduce__(self):
+        return episode.rebuild, (episode.recipe(self),)
+
+    def __deepcopy__(self, memo):
+        return episode.rebuild(copy.deepcopy(episode.recipe(self), memo))
+
+    def _constructor_args(self) -> tuple:  # as a copy is made: what the episode starts from
+        return RANDOM if self.random else self.scenario, self.render_mode, self.reward, self.plate
 
     # -- ground truth ---------------------------------------------------------------------------
     def ground_truth(self) -> tuple[np.ndarray, np.ndarray]:
@@ -230,11 +240,32 @@ class HandTrackingEnv(gym.Env):
         return gt.in_hull(self._hull[0], point)
 
     # -- internals ------------------------------------------------------------------------------
+    def _begin(self, fixed: dict | None) -> np.ndarray:
+        """Start an episode from ``np_random`` as it is (after seeding); its first frame."""
+        ep = episode.Episode(copy.deepcopy(self.np_random), self._np_random_seed,
+                             copy.deepcopy(fixed))
+        if self.random:
+            self.scenario = sample_scenario(self.np_random, **(fixed or {}))
+        self._scene = Scene(self.scenario, self.np_random,
+                            None if self.plate is None else self.plate.track)
+        self._renderer = Renderer(self._scene, self.np_random, self.plate)
+        self._truth, self._episode = None, ep
+        self._last_action = None
+        return self._observe()
+
+    def _advance(self) -> np.ndarray:
+        """The world one frame on; its frame."""
+        self._scene.advance()
+        self._episode.steps += 1
+        return self._observe()
+
     def _observe(self) -> np.ndarray:
         velocity = self._wrist_velocity_px()
         exposure = self._scene.camera_state()[0]  # the auto-exposure lengthens it in dim light
         frame, layer = self._renderer.render(self.np_random, tuple(velocity * exposure),
                                              self._live)
+        self._episode.fed |= self._live is not None
+        self._episode.rng_state = self.np_random.bit_generator.state
         self._live = None
         self._frame, self._layer = frame, layer
         behind = functools.partial(self._renderer.background_crop, layer.head_offset)
@@ -258,7 +289,7 @@ class HandTrackingEnv(gym.Env):
                 not (0 <= point[0] <= FRAME_W and 0 <= point[1] <= FRAME_H):
             raise HandsimError(
                 f"action must be a point (x, y) with 0 <= x <= {FRAME_W} and 0 <= y <= {FRAME_H}"
-                f" (the hand centroid estimate in pixels); got {action!r}"
+                f" (the hand centroid estimate in pixels); got {_plain(action)!r}"
             )
         return point
 
@@ -291,5 +322,13 @@ def _real_array(values, name: str) -> np.ndarray:
     except (TypeError, ValueError):  # ragged nesting
         a = np.asarray(None)
     if a.dtype.kind not in "iuf":
-        raise HandsimError(f"{name} must be real numbers, got {values!r}")
+        raise HandsimError(f"{name} must be real numbers, got {_plain(values)!r}")
     return a.astype(np.float64)
+
+
+def _plain(values):
+    """``values`` with numpy's numbers as Python's, for a message (``[700.0, 10.0]``)."""
+    try:
+        return np.asarray(values).tolist()
+    except (TypeError, ValueError):  # ragged nesting
+        return values

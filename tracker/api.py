@@ -12,6 +12,7 @@ or ``None`` for "lost". :class:`Wrapped` turns such an object into a :class:`Tra
 from __future__ import annotations
 
 import math
+import numbers
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from typing import Any, Protocol, runtime_checkable
@@ -141,14 +142,67 @@ class ProtocolError(ValueError):
     """A user's tracker that does not follow :class:`TrackerProtocol` (or returned nonsense)."""
 
 
+def _numbers(value: Any, n: int) -> bool:
+    """``value`` is a sequence of ``n`` real numbers (not booleans)."""
+    try:
+        items = list(value)
+    except TypeError:
+        return False
+    return len(items) == n and all(isinstance(v, numbers.Real) and not isinstance(v, bool)
+                                   for v in items)
+
+
+def _problem(r: TrackResult) -> str | None:
+    """What is wrong with ``r`` as :class:`TrackResult` says it must be, or None."""
+    if not isinstance(r.lost, (bool, np.bool_)):
+        return f"lost must be True or False, got {r.lost!r}"
+    if not _numbers(r.centroid, 2):
+        return f"centroid must be two numbers (x, y) in pixels, got {r.centroid!r}"
+    if not _numbers(r.box, 4):
+        return f"box must be four numbers (x, y, w, h) in pixels, got {r.box!r}"
+    if not r.lost and not all(math.isfinite(v) for v in (*r.centroid, *r.box)):
+        return (f"centroid {tuple(r.centroid)!r} and box {tuple(r.box)!r} must be finite unless "
+                "lost is True")
+    points, groups = r.points, r.groups
+    if not isinstance(points, np.ndarray) or points.ndim != 2 or points.shape[1] != 2 \
+            or not np.issubdtype(points.dtype, np.number):
+        return f"points must be a numeric array of shape (N, 2), got {_described(points)}"
+    if not isinstance(groups, np.ndarray) or groups.shape != (len(points),) \
+            or not np.issubdtype(groups.dtype, np.integer):
+        return f"groups must be an integer array of shape ({len(points)},), one per point, " \
+            f"got {_described(groups)}"
+    return None
+
+
+def _described(value: Any) -> str:
+    if isinstance(value, np.ndarray):
+        return f"an array of shape {value.shape} and dtype {value.dtype}"
+    return repr(value)
+
+
+def check_result(name: str, result: Any) -> TrackResult:
+    """``result`` if it is a :class:`TrackResult` with the fields it promises, or a
+    :class:`ProtocolError` "tracker NAME: ..." saying which field is wrong.
+
+    Checked where a tracker's answer is taken (the bench, ``score``, ``track``), so that a bad
+    answer is refused there, naming the tracker, not later where it is used.
+    """
+    if not isinstance(result, TrackResult):
+        raise ProtocolError(f"tracker {name}: must return a TrackResult, got {result!r}")
+    problem = _problem(result)
+    if problem is not None:
+        raise ProtocolError(f"tracker {name}: its TrackResult is not valid: {problem}")
+    return result
+
+
 def as_result(value: Any, name: str, size: tuple[float, float] = (0.0, 0.0)) -> TrackResult:
-    """A user tracker's return value as a :class:`TrackResult`.
+    """A user tracker's return value as a :class:`TrackResult` (checked: :func:`check_result`).
 
     ``(x, y)`` is a centre (its box is ``size`` around it); ``(x, y, w, h)`` a box whose centre
     is the estimate; ``None`` or a non-finite estimate means the target is lost.
     """
     if isinstance(value, TrackResult):
-        return value
+        return check_result(name, value)
     empty = (np.zeros((0, 2), np.float32), np.zeros(0, np.int8))
     if value is None:
         return TrackResult((math.nan, math.nan), (math.nan,) * 4, *empty, True)
@@ -181,18 +235,20 @@ class Wrapped(Tracker):
 
     def _init(self, frame: np.ndarray, box: tuple[float, float, float, float]) -> TrackResult:
         self._size = (box[2], box[3])
-        got = self.inner.init(_read_only(frame), box)
+        got = self.inner.init(private_frame(frame), box)
         if got is None or isinstance(got, bool):  # many trackers return nothing, or success
             x, y, w, h = box
             return as_result((x, y, w, h), self.name)
         return as_result(got, self.name, self._size)
 
     def _update(self, frame: np.ndarray) -> TrackResult:
-        return as_result(self.inner.update(_read_only(frame)), self.name, self._size)
+        return as_result(self.inner.update(private_frame(frame)), self.name, self._size)
 
 
-def _read_only(frame: np.ndarray) -> np.ndarray:
-    """A view a user's tracker cannot write through (the bench shows one frame to all)."""
-    view = frame.view()
-    view.flags.writeable = False
-    return view
+def private_frame(frame: np.ndarray) -> np.ndarray:
+    """A read-only copy of ``frame`` for a user's tracker: the bench shows one frame to every
+    tracker, and a tracker that makes its frame writeable again (``setflags(write=True)``)
+    and draws in it must change its own copy only, never what the others see."""
+    own = frame.copy()
+    own.flags.writeable = False
+    return own

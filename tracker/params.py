@@ -22,6 +22,16 @@ def choice_field(default: str, *choices: str) -> Any:
     return dataclasses.field(default=default, metadata={"choices": (default, *choices)})
 
 
+def shown(value: Any) -> str:
+    """``value`` as a message shows it: a number as the number (``3.5``, never
+    ``np.float64(3.5)``), an array or sequence as a list of them, anything else as its repr."""
+    if isinstance(value, np.ndarray):
+        return repr(value.tolist())
+    if isinstance(value, list | tuple):
+        return repr([v.item() if isinstance(v, np.generic) else v for v in value])
+    return repr(value.item() if isinstance(value, np.generic) else value)
+
+
 def _is_int_field(f: dataclasses.Field) -> bool:
     return f.type in (int, "int")
 
@@ -43,20 +53,20 @@ def check(params: Any) -> None:
             if _is_int_field(f) and not (isinstance(value, int | np.integer)
                                          and not isinstance(value, bool)):
                 raise ValueError(f"{name}.{f.name} must be a whole number in [{lo}, {hi}], "
-                                 f"got {value!r}")
+                                 f"got {shown(value)}")
             if not (number and math.isfinite(value) and lo <= value <= hi):
-                raise ValueError(f"{name}.{f.name} must be in [{lo}, {hi}], got {value!r}")
+                raise ValueError(f"{name}.{f.name} must be in [{lo}, {hi}], got {shown(value)}")
         if "choices" in f.metadata and value not in f.metadata["choices"]:
             raise ValueError(f"{name}.{f.name} must be one of "
-                             f"{', '.join(f.metadata['choices'])}; got {value!r}")
+                             f"{', '.join(f.metadata['choices'])}; got {shown(value)}")
 
 
 def check_at_most(params: Any, name: str, limit: str) -> None:
     """``ValueError`` unless field ``name`` of ``params`` is <= its field ``limit``."""
     value, bound = getattr(params, name), getattr(params, limit)
     if value > bound:
-        raise ValueError(f"{type(params).__name__}.{name} must be <= {limit} ({bound}), "
-                         f"got {value}")
+        raise ValueError(f"{type(params).__name__}.{name} must be <= {limit} "
+                         f"({shown(bound)}), got {shown(value)}")
 
 
 def build(cls: type, params: dict[str, Any]) -> Any:

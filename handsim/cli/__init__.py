@@ -17,6 +17,7 @@ holds the shared argument types.
 from __future__ import annotations
 
 import argparse
+import errno
 import os
 import signal
 import sys
@@ -37,15 +38,29 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: OSError numbers of a disk (or quota) that is full: the user's to fix, said in one line.
+FULL = (errno.ENOSPC, errno.EDQUOT, errno.EFBIG)
+
+
 def _terminate(signum, frame) -> None:
     raise KeyboardInterrupt  # SIGTERM stops a command as Ctrl-C does: what finished is saved
+
+
+def _drop_stdout() -> None:
+    """Discard what stdout still holds if it cannot be written (so the exit's flush is quiet)."""
+    try:
+        sys.stdout.flush()
+    except OSError:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
 
 
 def main(argv: list[str] | None = None) -> int:
     parsed = build_parser().parse_args(argv)
     previous = signal.signal(signal.SIGTERM, _terminate)
     try:
-        return parsed.func(parsed)
+        code = parsed.func(parsed)
+        sys.stdout.flush()  # a full disk under stdout is said here, not by the exit's flush
+        return code
     except HandsimError as exc:
         print(f"handtrack: error: {exc}", file=sys.stderr)
         return EXIT_USER_ERROR
@@ -56,5 +71,12 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # the reader (``| head``) has gone: stop quietly
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_BROKEN_PIPE
+    except OSError as exc:
+        if exc.errno not in FULL:
+            raise
+        _drop_stdout()
+        print(f"handtrack: error: cannot write {exc.filename or 'stdout'}: "
+              f"{exc.strerror.lower()}; free some space or write elsewhere", file=sys.stderr)
+        return EXIT_USER_ERROR
     finally:
         signal.signal(signal.SIGTERM, previous)

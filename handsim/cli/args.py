@@ -65,6 +65,52 @@ def positive_seconds(text: str) -> float:
     return value
 
 
+def positive_seconds_any(text: str) -> float:
+    """A positive, finite number of seconds (no upper bound)."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = -1.0
+    if not 0 < value < float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a positive number of seconds, got {text!r}")
+    return value
+
+
+def opencv_output(text: str) -> str:
+    """A file or folder OpenCV writes (a video, an image, a folder of frames): a name it can
+    take, refused before any work (it would crash on a byte that is not UTF-8)."""
+    from handsim.io.opencv_paths import opencv_name
+
+    try:
+        opencv_name("", text)
+    except HandsimError as exc:
+        raise argparse.ArgumentTypeError(str(exc).lstrip()) from None
+    return text
+
+
+def opencv_video(text: str) -> str:
+    """A video file or a folder of images OpenCV reads (``--plate``): a name it can take, and
+    not a FIFO, socket or device, on which it would block deaf to signals."""
+    from handsim.io.opencv_paths import opencv_input
+
+    try:
+        opencv_input("", text, folder=True)
+    except HandsimError as exc:
+        raise argparse.ArgumentTypeError(str(exc).lstrip()) from None
+    return text
+
+
+def source(text: str) -> str:
+    """A tracker's source (``--source``, ``--video``): a camera, a stream URL, or a video file
+    or folder OpenCV can take (checked as :func:`opencv_video`)."""
+    from tracker.live.sources import SourceError, check_source
+
+    try:
+        return check_source(text)
+    except SourceError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
 def value(text: str):
     """A swept value as typed: an int, a float, or a string."""
     for cast in (int, float):
@@ -119,6 +165,9 @@ def run_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--criterion", choices=("hull", "mask"), default="hull",
                    help="on the hand: inside the hand's convex hull (default, as judged by eye)"
                    " or on a hand pixel")
+    p.add_argument("--time-limit", type=positive_seconds_any, default=None, metavar="S",
+                   help="seconds a user's tracker may take per run, else its run fails "
+                   "(default: 1 s a frame of the sequence, 300 s for a quick one)")
     p.add_argument("--executor", choices=("local", "ray"), default="local",
                    help="local processes (default) or a Ray cluster (pip install '.[ray]')")
     p.add_argument("--address", default=None,
@@ -140,8 +189,9 @@ def frame_range(text: str) -> tuple[int, int]:
 
 def plate_options(p: argparse.ArgumentParser) -> None:
     """--plate and --plate-frames: the scenarios over a real clip of a person."""
-    p.add_argument("--plate", default=None, help="draw the hand over this real clip (a video or"
-                   " a folder of frames) of a person with no hand in view")
+    p.add_argument("--plate", type=opencv_video, default=None,
+                   help="draw the hand over this real clip (a video or a folder of frames) of a "
+                   "person with no hand in view")
     p.add_argument("--plate-frames", type=frame_range, default=None, metavar="A:B",
                    help="only the plate's frames A to B (0-based, both included)")
 

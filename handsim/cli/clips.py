@@ -49,12 +49,11 @@ def list_scenarios(ns: argparse.Namespace) -> int:
 
 
 def fidelity(ns: argparse.Namespace) -> int:
-    import json
-
     from handsim.eval.bench.runner import load_suite
     from handsim.eval.fidelity import meter as fd
     from handsim.eval.fidelity import sources as fc
     from handsim.eval.fidelity import summary as fr
+    from handsim.eval.formats import strict_json
     from tracker.live.sources import SourceError
 
     real_dir = Path(ns.real)
@@ -83,7 +82,7 @@ def fidelity(ns: argparse.Namespace) -> int:
         raise HandsimError(str(exc)) from None
     stats, unmatched = fd.compare(sim, real), fd.one_sided(sim, real)
     if ns.json:
-        print(json.dumps({"stats": {k: {f: v[f] for f in ("sim", "real", "ratio", "inside")}
+        print(strict_json.dumps({"stats": {k: {f: v[f] for f in ("sim", "real", "ratio", "inside")}
                                     for k, v in stats.items()}}))
     else:
         print(f"suite {ns.suite} against {len(real)} real clips in {real_dir}:\n")
@@ -91,7 +90,7 @@ def fidelity(ns: argparse.Namespace) -> int:
     if out:
         out.mkdir(parents=True, exist_ok=True)
         with outputs.atomic(out / "fidelity.json") as tmp:
-            tmp.write_text(json.dumps({"suite": ns.suite, "real": [c for c, _ in clips],
+            tmp.write_text(strict_json.dumps({"suite": ns.suite, "real": [c for c, _ in clips],
                                        "stats": stats, "one_sided": unmatched}, indent=1))
         with outputs.atomic(out / "fidelity.png") as tmp:
             fr.plot(sim, real, stats, tmp)
@@ -101,9 +100,8 @@ def fidelity(ns: argparse.Namespace) -> int:
 
 
 def anatomy(ns: argparse.Namespace) -> int:
-    import json
-
     from handsim.eval.fidelity import proportions as an
+    from handsim.eval.formats import strict_json
     from handsim.world.anatomy import rig_ratios
 
     files = [Path(f) for f in ns.landmarks]
@@ -118,7 +116,7 @@ def anatomy(ns: argparse.Namespace) -> int:
     if not measured:
         raise HandsimError("no open hand (all four fingers straight) in the landmark files")
     rows = an.compare(measured, rig_ratios())
-    print(json.dumps({"ratios": rows}) if ns.json else an.table(rows))
+    print(strict_json.dumps({"ratios": rows}) if ns.json else an.table(rows))
     if out:
         with outputs.atomic(out) as tmp:
             tmp.write_text(an.to_toml(measured, ["/".join(f.parts[-2:]) for f in files]))
@@ -154,11 +152,12 @@ def add_parsers(sub) -> None:
     r.add_argument("scenario", help="a shipped name (quick/001, table1/011-3) or a .toml path")
     r.add_argument("--seed", type=a.seed, default=None, help="episode seed (default: the file's)")
     a.plate_options(r)
-    r.add_argument("--out", required=True, help="output video (.mp4)")
+    r.add_argument("--out", type=a.opencv_output, required=True, help="output video (.mp4)")
     r.add_argument("--truth", required=True, help="output ground truth (.csv)")
-    r.add_argument("--preview", default=None, help="output contact sheet (.png)")
-    r.add_argument("--frames", default=None, help="also write lossless PNG frames to a new or "
-                   "empty folder")
+    r.add_argument("--preview", type=a.opencv_output, default=None,
+                   help="output contact sheet (.png)")
+    r.add_argument("--frames", type=a.opencv_output, default=None,
+                   help="also write lossless PNG frames to a new or empty folder")
     r.add_argument("--masks", default=None, help="also write the hand masks (.npz), for score")
     r.add_argument("--keypoints", default=None, help="also write the 21 hand keypoints per "
                    "frame (.csv: frame,x0,y0,v0,...,x20,y20,v20)")
@@ -166,15 +165,17 @@ def add_parsers(sub) -> None:
     f = sub.add_parser("fidelity", help="the sim-to-real gap: the same statistics on a "
                        "simulated suite and on real clips")
     f.add_argument("--suite", default="quick", help="quick, table1, extra, or a folder of .toml")
-    f.add_argument("--real", required=True, help="a folder of real clips, each with its truth")
+    f.add_argument("--real", type=a.opencv_video, required=True,
+                   help="a folder of real clips, each with its truth")
     a.plate_options(f)
     f.add_argument("--json", action="store_true", help="print one JSON object")
     f.add_argument("--out", default=None, help="also write fidelity.json and fidelity.png here")
     f.set_defaults(func=fidelity)
     an = sub.add_parser("anatomy", help="hand proportions measured from landmark files, and "
                         "the rig's beside them")
-    an.add_argument("landmarks", nargs="+", help="landmark CSVs (MediaPipe's 21 points; images "
-                    "named in a file column are read beside the CSV for finger widths)")
+    an.add_argument("landmarks", nargs="+", type=a.opencv_output,
+                    help="landmark CSVs (MediaPipe's 21 points; images named in a file column "
+                    "are read beside the CSV for finger widths)")
     an.add_argument("--json", action="store_true", help="print one JSON object")
     an.add_argument("--out", default=None, help="also write the measured ratios (.toml), as "
                     "handsim/world/anatomy.toml ships them")
@@ -183,7 +184,7 @@ def add_parsers(sub) -> None:
     ps.add_argument("scenario", nargs="?", default="quick/000", help="whose hand, light and "
                     "room (a shipped name or a .toml path; default quick/000)")
     ps.add_argument("--seed", type=a.seed, default=None, help="episode seed (default: the file's)")
-    ps.add_argument("--out", required=True, help="output image (.png)")
+    ps.add_argument("--out", type=a.opencv_output, required=True, help="output image (.png)")
     ps.set_defaults(func=postures)
     ls = sub.add_parser("list", help="list the shipped scenarios")
     ls.add_argument("--suite", choices=("quick", "table1", "extra"), default=None)

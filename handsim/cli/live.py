@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import argparse
-import json
+import contextlib
+import os
+import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 from handsim.cli import args as a
 from handsim.errors import HandsimError
-from handsim.eval.formats import outputs
+from handsim.eval.formats import outputs, strict_json
 
 SOURCE_HELP = ("0, /dev/video0, http://camera/video.mjpg (MJPEG), rtsp://camera/stream, clip.mp4 "
                "or frames_dir/")
@@ -136,14 +139,56 @@ def _augmented(ns: argparse.Namespace, outs: dict, params: dict, view, reconnect
     return a.EXIT_INTERRUPTED if run["interrupted"] else 0
 
 
+@contextlib.contextmanager
+def tracker_output_to_stderr() -> Iterator[None]:
+    """What a tracker prints in the block, from Python or from C, goes to stderr: the
+    command's stdout holds its result alone (``score --json``: one JSON line)."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        os.dup2(2, 1)
+        with contextlib.redirect_stdout(sys.stderr):
+            yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
+def _check_masks(ns: argparse.Namespace) -> None:
+    """``--masks`` of this clip (its frames, its hand), and ``--criterion`` only with them."""
+    from handsim.eval.formats.masks import check_masks_match, load_masks
+    from handsim.eval.formats.truth_csv import read_truth
+
+    if ns.masks is None:
+        if ns.criterion is not None:
+            raise HandsimError(f"--criterion {ns.criterion} needs --masks (handtrack render "
+                               "--masks); without masks a frame is judged by its true box")
+        return
+    from tracker.live.sources import SourceError, open_source
+
+    masks, truth = load_masks(Path(ns.masks)), read_truth(Path(ns.truth))
+    try:
+        src = open_source(ns.video)
+    except SourceError as exc:
+        raise HandsimError(str(exc)) from None
+    src.close()
+    if masks.shape[1:] != src.size[::-1]:
+        raise HandsimError(f"--masks {ns.masks} holds {masks.shape[2]}x{masks.shape[1]} masks, "
+                           f"the frames of --video {ns.video} are {src.size[0]}x{src.size[1]}: "
+                           "give the masks rendered with this clip")
+    check_masks_match(masks, truth.box, f"--masks {ns.masks}", f"--truth {ns.truth}")
+
+
 def score(ns: argparse.Namespace) -> int:
     from handsim.eval.scoring.clip_score import score_clip
 
     params = a.tracker_params(ns.params, [ns.tracker], single=True).get(ns.tracker, {})
-    run = score_clip(ns.video, Path(ns.truth), ns.tracker,
-                     Path(ns.masks) if ns.masks else None, params, ns.criterion)
+    _check_masks(ns)
+    with tracker_output_to_stderr():
+        run = score_clip(ns.video, Path(ns.truth), ns.tracker,
+                         Path(ns.masks) if ns.masks else None, params, ns.criterion or "hull")
     if ns.json:
-        print(json.dumps(run))
+        print(strict_json.dumps(run))
     else:
         for key in SCORE_KEYS:
             print(f"{key:22s} {run[key]}")
@@ -185,13 +230,14 @@ def add_parsers(sub) -> None:
     import tracker
 
     t = sub.add_parser("track", help="track a camera, a network stream, a video or images")
-    t.add_argument("--source", required=True, help=SOURCE_HELP)
+    t.add_argument("--source", type=a.source, required=True, help=SOURCE_HELP)
     t.add_argument("--tracker", default=tracker.DEFAULT,
                    help=f"a tracker name or import path (default: {tracker.DEFAULT})")
     t.add_argument("--params", default=None, help='its parameters as JSON: \'{"n_nby": 15}\'')
     t.add_argument("--init", default="auto", help="x,y,w,h or auto (hold a hand in the box)")
     t.add_argument("--out", required=True, help="trajectory CSV, written as it goes")
-    t.add_argument("--video", default=None, help="also write an annotated video (.mp4)")
+    t.add_argument("--video", type=a.opencv_output, default=None,
+                   help="also write an annotated video (.mp4)")
     t.add_argument("--augment", default=None, metavar="SCENARIO",
                    help="draw this scenario's simulated hand over the source (its first second "
                    "is the plate) and score the tracker on it against exact truth")
@@ -206,20 +252,21 @@ def add_parsers(sub) -> None:
     t.add_argument("--port", type=a.port, default=8765, help="view port (default: 8765)")
     t.set_defaults(func=track)
     r = sub.add_parser("record-plate", help="record a plate: you at your desk, no hand in view")
-    r.add_argument("--source", required=True, help=SOURCE_HELP)
+    r.add_argument("--source", type=a.source, required=True, help=SOURCE_HELP)
     r.add_argument("--seconds", type=a.positive_seconds, default=10.0,
                    help="how long to record (default: 10)")
-    r.add_argument("--out", required=True, help="a new folder for the frames (PNG)")
+    r.add_argument("--out", type=a.opencv_output, required=True,
+                   help="a new folder for the frames (PNG)")
     r.set_defaults(func=record_plate)
     s = sub.add_parser("score", help="score a tracker on an annotated clip")
-    s.add_argument("--video", required=True, help="clip.mp4 or frames_dir/")
+    s.add_argument("--video", type=a.source, required=True, help="clip.mp4 or frames_dir/")
     s.add_argument("--truth", required=True, help="truth.csv (ours) or groundtruth_rect.txt")
     s.add_argument("--masks", default=None, help="hand masks from handtrack render --masks")
     s.add_argument("--tracker", default=tracker.DEFAULT,
                    help=f"a tracker name or import path (default: {tracker.DEFAULT})")
     s.add_argument("--params", default=None, help='its parameters as JSON: \'{"n_nby": 15}\'')
-    s.add_argument("--criterion", choices=("hull", "mask"), default="hull",
+    s.add_argument("--criterion", choices=("hull", "mask"), default=None,
                    help="with --masks: inside the hand's convex hull (default) or on a hand "
-                   "pixel; without masks, inside the true box")
+                   "pixel; without masks a frame is judged by its true box")
     s.add_argument("--json", action="store_true", help="print the metrics as one JSON line")
     s.set_defaults(func=score)

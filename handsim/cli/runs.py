@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import time
 from pathlib import Path
 
 from handsim.cli import args as a
 from handsim.errors import HandsimError
-from handsim.eval.formats import outputs
+from handsim.eval.formats import outputs, strict_json
 
 
 def _suite_over_plate(ns: argparse.Namespace):
@@ -47,7 +46,13 @@ def _run_kwargs(ns: argparse.Namespace) -> dict:
 
     executors.check(ns.executor, ns.address)
     return {"seeds": ns.seeds, "criterion": ns.criterion, "executor": ns.executor,
-            "address": ns.address}
+            "address": ns.address, "time_limit": ns.time_limit}
+
+
+def _running(bar):
+    """Where the running jobs are, as the progress bar's postfix (a slow tracker's signs of
+    life between finished sequences)."""
+    return lambda text: bar.set_postfix_str(text, refresh=False)
 
 
 def _say_failures(results: dict) -> None:
@@ -81,7 +86,7 @@ def bench(ns: argparse.Namespace) -> int:
     suite, label = _suite_over_plate(ns)
     with a.progress(_suite_frames(suite) * ns.seeds, f"bench {label}") as bar:
         res = bench(suite, trackers, ns.jobs, out, ns.resume, params, progress=bar.update,
-                    force=ns.force, name=label, **run_kwargs)
+                    force=ns.force, name=label, status=_running(bar), **run_kwargs)
     elapsed = time.perf_counter() - start
     for name, plot in ((results.TABLE2_PNG, tables.plot_table2),
                        (results.PRECISION_PNG, tables.plot_precision)):
@@ -125,10 +130,11 @@ def sweep(ns: argparse.Namespace) -> int:
         for v, p in zip(values, runs, strict=True):
             sub = out / f"sweep_{ns.tracker.replace(':', '.')}_{ns.param}_{v}"
             by_value.append(bench(ns.suite, [ns.tracker], ns.jobs, sub, ns.resume, p,
-                                  progress=bar.update, force=ns.force, **run_kwargs))
+                                  progress=bar.update, force=ns.force, status=_running(bar),
+                                  **run_kwargs))
     table, fig3 = tables.figure3(ns.tracker, ns.param, values, by_value)
     with outputs.atomic(out / "figure3.json") as tmp:
-        tmp.write_text(json.dumps({"tracker": ns.tracker, "param": ns.param,
+        tmp.write_text(strict_json.dumps({"tracker": ns.tracker, "param": ns.param,
                                    "suite": ns.suite, **fig3}, indent=1))
     with outputs.atomic(out / "figure3.png") as tmp:
         tables.plot_figure3(ns.param, fig3, tmp)
@@ -154,14 +160,14 @@ def stress(ns: argparse.Namespace) -> int:
     with a.progress(frames, f"stress {base.name}") as bar:
         res = bench([s for _, s in points], trackers, ns.jobs, out, ns.resume, params,
                     progress=bar.update, force=ns.force, name=f"stress:{base.name}",
-                    **_run_kwargs(ns))
+                    status=_running(bar), **_run_kwargs(ns))
     table = st.curves(res, points)
     breaks = st.breaking_points(axes, table, trackers)
     doc = {"base": base.name, "factors": [{"name": n, "values": v} for n, v in axes],
            "trackers": trackers, "criterion": ns.criterion, "seeds": ns.seeds,
            "break_share": st.BREAK_SHARE, "points": table, "breaking_points": breaks}
     with outputs.atomic(out / "stress.json") as tmp:
-        tmp.write_text(json.dumps(doc, indent=1))
+        tmp.write_text(strict_json.dumps(doc, indent=1))
     title = (f"{base.name}, {ns.seeds} seed{'s' if ns.seeds > 1 else ''} a point, "
              f"{ns.criterion} criterion, 95 % bands")
     with outputs.atomic(out / "stress.png") as tmp:

@@ -17,6 +17,7 @@ import cv2
 import numpy as np
 
 from handsim.errors import ScenarioError
+from handsim.io.opencv_paths import opencv_input
 from handsim.world.camera import FRAME_H, FRAME_W
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp")
@@ -39,11 +40,13 @@ def read_plate(path: str, frames: tuple[int, int] | None = None
                ) -> tuple[list[np.ndarray], float]:
     """The plate's frames ``frames[0]``..``frames[1]`` (0-based, both included; all if None),
     fitted to 640x480, and its frame rate."""
-    p = Path(path)
+    p = Path(opencv_input("plate", path, folder=True))
     first, last = frames if frames is not None else (0, None)
     if p.is_dir():
         files = sorted(f for f in p.iterdir() if f.suffix.lower() in IMAGE_SUFFIXES)
         chosen, fps = files[first:None if last is None else last + 1], FOLDER_FPS
+        for f in chosen:
+            opencv_input("plate image", f)
         out = [fit_frame(_image(f)) for f in chosen]
         count = len(files)
     elif p.is_file():

@@ -18,8 +18,9 @@ from pathlib import Path
 import cv2
 
 import tracker as registry
-from tracker.api import MIN_FRAME_PX, check_box
+from tracker.api import MIN_FRAME_PX, check_box, check_result
 from tracker.live.autostart import AutoStart
+from tracker.live.capture import opencv_name
 from tracker.live.draw import annotate
 from tracker.live.sources import SourceError, open_source
 from tracker.live.status import frame_status
@@ -88,12 +89,12 @@ def track(source: str, out: Path, tracker: str = registry.DEFAULT, init: str | t
         writer = None
         if video is not None:
             partial = _partial_name(Path(video))
-            writer = cv2.VideoWriter(str(partial), cv2.VideoWriter_fourcc(*"mp4v"), src.fps,
-                                     size)
+            writer = cv2.VideoWriter(opencv_name(partial), cv2.VideoWriter_fourcc(*"mp4v"),
+                                     src.fps, size)
             if not writer.isOpened():
                 raise SourceError(f"cannot write video {video}: use a .mp4 name")
         auto = AutoStart(size, src.fps) if init == "auto" else None
-        summary = _loop(src, t, out, auto, start_box, writer, view)
+        summary = _loop(src, t, tracker, out, auto, start_box, writer, view)
         if partial is not None:  # whole up to the last frame tracked, interrupted or not
             partial.replace(video)
         return summary
@@ -108,7 +109,7 @@ def _partial_name(path: Path) -> Path:
     return path.with_name(f".{path.stem}.partial-{os.getpid()}{path.suffix}")
 
 
-def _loop(src, t, out: Path, auto, start_box, writer, view) -> Summary:
+def _loop(src, t, name: str, out: Path, auto, start_box, writer, view) -> Summary:
     frames = tracked = 0
     spent = 0.0
     interrupted = False
@@ -131,11 +132,11 @@ def _loop(src, t, out: Path, auto, start_box, writer, view) -> Summary:
                     c0 = time.perf_counter()
                     if waiting:
                         if auto.update(frame):
-                            result, waiting = t.init(frame, auto.box), False
+                            result, waiting = check_result(name, t.init(frame, auto.box)), False
                     elif result is None:
-                        result = t.init(frame, start_box)
+                        result = check_result(name, t.init(frame, start_box))
                     else:
-                        result = t.update(frame)
+                        result = check_result(name, t.update(frame))
                         if result.lost and auto is not None and not t.recovers:
                             auto.reset()
                             waiting = True

@@ -9,7 +9,9 @@ one line saying what is wrong.
 
 from __future__ import annotations
 
+import os
 import re
+import stat
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -17,7 +19,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from tracker.live.capture import SourceError, quiet_open
+from tracker.live.capture import SourceError, opencv_input, opencv_name, quiet_open
 from tracker.live.stream import Reconnect, Stream, is_url
 
 #: The paper's webcam mode.
@@ -88,7 +90,7 @@ class Source:
 
 
 def _read_image(path: Path) -> np.ndarray:
-    bgr = cv2.imread(str(path), cv2.IMREAD_COLOR)
+    bgr = cv2.imread(opencv_name(path), cv2.IMREAD_COLOR)
     if bgr is None:
         raise SourceError(f"cannot read image {path}: not an image file, or corrupt")
     return cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
@@ -103,11 +105,13 @@ def open_source(spec: str, reconnect: Reconnect | None = None,
         stream = Stream(spec, reconnect, announce)
         return Source("stream", stream.name, stream.size, stream.fps, _stream=stream,
                       fps_note="" if stream.fps_given else " (assumed: the stream sends none)")
-    path = Path(spec)
-    if re.fullmatch(r"\d+", spec) or spec.startswith("/dev/video"):
+    if re.fullmatch(r"\d+", spec) or is_camera_device(spec):
         return _camera(int(spec) if spec.isdigit() else spec)
+    path = Path(opencv_input(spec, folder=True))
     if path.is_dir():
         files = sorted(p for p in path.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES)
+        for f in files:
+            opencv_input(f)
         if not files:
             raise SourceError(f"folder {spec} holds no images ({', '.join(IMAGE_SUFFIXES)})")
         first = _read_image(files[0])
@@ -124,6 +128,26 @@ def open_source(spec: str, reconnect: Reconnect | None = None,
     fps = cap.get(cv2.CAP_PROP_FPS) or CAMERA_FPS
     return Source("video", spec, (bgr.shape[1], bgr.shape[0]), float(fps), _cap=cap,
                   _first=cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB))
+
+
+def is_camera_device(spec: str) -> bool:
+    """``/dev/videoN``, or a link to one (``/dev/v4l/by-id/...``): a V4L2 camera."""
+    if spec.startswith("/dev/video"):
+        return True
+    try:
+        real = os.path.realpath(spec)
+        return re.fullmatch(r"/dev/video\d+", real) is not None \
+            and stat.S_ISCHR(os.stat(real).st_mode)
+    except (OSError, ValueError):
+        return False
+
+
+def check_source(spec: str) -> str:
+    """``spec`` checked as a source without opening it: a URL, a camera, or a name OpenCV can
+    take that is a video file, a folder or nothing yet (``SourceError`` otherwise)."""
+    if not (is_url(spec) or re.fullmatch(r"\d+", spec) or is_camera_device(spec)):
+        opencv_input(spec, folder=True)
+    return spec
 
 
 def _camera(index: int | str) -> Source:
@@ -143,4 +167,4 @@ def _camera(index: int | str) -> Source:
                   _first=cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB))
 
 
-__all__ = ["Source", "SourceError", "open_source", "is_url", "Reconnect"]
+__all__ = ["Source", "SourceError", "open_source", "check_source", "is_url", "Reconnect"]

@@ -17,8 +17,6 @@ import re
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
-import numpy as np
-
 from handsim.eval.bench import failure_strips as fs
 from handsim.eval.bench import results as res
 from handsim.eval.bench import tables
@@ -119,18 +117,16 @@ def overview(results: Mapping) -> str:
 
 
 def precision(results: Mapping) -> str:
-    """Per tracker: precision at 20 px and centre error (over runs, weighted by their tracked
-    span as the precision plot is), share of judged frames on the hand, losses, failures."""
+    """Per tracker: precision at 20 px and centre error over all its judged frames
+    (:func:`~handsim.eval.bench.tables.pooled_precision`, as the precision plot is), share of
+    judged frames on the hand, losses, failures. Frames without an answer and failed runs are
+    misses in each."""
     rows = []
     for t in results["trackers"]:
         mine = [r for r in results["runs"] if r["tracker"] == t]
         if not mine:
             continue
-        w = np.array([r["frames"] - r["start"] for r in mine], float)
-        p20 = np.average([r["precision_20px"] for r in mine], weights=w)
-        errs = [(r["mean_center_error_px"], wi) for r, wi in zip(mine, w, strict=True)
-                if r.get("mean_center_error_px") is not None]
-        err = np.average([a for a, _ in errs], weights=[b for _, b in errs]) if errs else None
+        _, p20, err = tables.pooled_precision(mine)
         judged = sum(r["judged_frames"] for r in mine)
         on = sum(r["on_hand_fraction"] * r["judged_frames"] for r in mine if not r.get("failed"))
         rows.append(f"<tr><td>{e(t)}</td><td>{p20:.3f}</td><td>"

@@ -13,13 +13,15 @@ finishes, so a resumed run keeps them.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable, Mapping, Sequence
+from contextlib import closing
 from pathlib import Path
 
 from handsim.errors import HandsimError
 from handsim.eval.bench import executors, failure_strips, paper, results
 from handsim.eval.bench.results import RESULTS
+from handsim.eval.bench.workers import DEFAULT_S_PER_FRAME, Job, Watch
+from handsim.eval.formats import strict_json
 from handsim.eval.formats.outputs import atomic
 from handsim.eval.scoring import stats
 from handsim.eval.scoring.sequence import DEFAULT_CRITERION, check_trackers, run_sequence
@@ -70,15 +72,18 @@ def sequence_entries(scenarios: Sequence[Scenario], seeds: int = 1) -> list[dict
              "seeds": [(s.seed + k) % (MAX_SEED + 1) for k in range(seeds)]} for s in scenarios]
 
 
-def run_job(job: tuple) -> tuple[list[dict], dict[str, bytes]]:
-    """One unit of work: a sequence x seed, every tracker in lockstep (picklable for workers).
+def run_job(job: Job, watch: Watch | None = None) -> tuple[list[dict], dict[str, bytes]]:
+    """One unit of work: a sequence x seed, every tracker in lockstep (picklable for workers);
+    ``watch``: a worker's, that times and names each tracker call.
 
     Its runs, and the failure strips and clips of those that lost the hand (file name: bytes,
     made here, where the frames are, and written by the process that holds the results).
     """
-    spec, seed, trackers, params, criterion = job
     log = failure_strips.FrameLog()
-    runs = run_sequence(spec, trackers, params, seed, criterion, observer=log)
+    if watch is not None:
+        watch.inner = log  # the watch records each frame's number, then shows it to the log
+    runs = run_sequence(job.spec, list(job.trackers), job.params, job.seed, job.criterion,
+                        observer=log if watch is None else watch, watch=watch)
     return runs, failure_strips.pictures(runs, log)
 
 
@@ -125,7 +130,7 @@ def _number(v: float) -> int | float:
 def write_json(path: Path, data: dict) -> None:
     """Write atomically: an interrupted write leaves the previous file whole."""
     with atomic(path) as tmp:
-        tmp.write_text(json.dumps(data, indent=1))
+        tmp.write_text(strict_json.dumps(data, indent=1))
 
 
 def bench(suite: str | Sequence[Scenario] = "quick",
@@ -134,14 +139,18 @@ def bench(suite: str | Sequence[Scenario] = "quick",
           params: Mapping[str, dict] | None = None,
           progress: Callable[[int], None] | None = None, force: bool = False, seeds: int = 1,
           criterion: str = DEFAULT_CRITERION, executor: str = "local",
-          address: str | None = None, name: str | None = None) -> dict:
+          address: str | None = None, name: str | None = None,
+          time_limit: float | None = None, status: Callable[[str], None] | None = None
+          ) -> dict:
     """Run the bench, writing ``out/results.json`` as sequences finish; returns the results.
 
     ``suite`` is a suite name, folder or file, or a list of scenarios (then ``name`` names
     it). An ``out`` holding another run's results is refused unless ``force`` (which replaces
     them); ``resume`` keeps the runs already saved for this very run. Every scenario runs with
     ``seeds`` seeds; ``criterion`` (``hull`` or ``mask``) is the one the tables show (runs keep
-    both).
+    both). A user's tracker has ``time_limit`` seconds per run (default: ``DEFAULT_S_PER_FRAME``
+    a frame of the sequence), else its run fails; ``status`` is told, as jobs run, which
+    sequence and frame each is at. A failed run (``failed``) is run again on ``resume``.
     """
     if criterion not in CRITERIA:
         raise HandsimError(f"--criterion must be one of {', '.join(CRITERIA)}, got {criterion!r}")
@@ -153,7 +162,7 @@ def bench(suite: str | Sequence[Scenario] = "quick",
     sequences = sequence_entries(scenarios, seeds)
     path = out / RESULTS
     run = results.identity(label, trackers, params or {}, sequences, criterion)
-    runs = results.previous_runs(path, run, resume, force)
+    runs = [r for r in results.previous_runs(path, run, resume, force) if not r.get("failed")]
     out.mkdir(parents=True, exist_ok=True)
     if force:  # the replaced run's pictures must not stand beside the new results
         for stale in (RESULTS, *results.PICTURES):
@@ -165,22 +174,19 @@ def bench(suite: str | Sequence[Scenario] = "quick",
         for seed in entry["seeds"]:
             missing = [t for t in trackers if (s.name, seed, t) not in done]
             if missing:
-                todo.append((spec, seed, missing, params, criterion))
+                limit = time_limit or s.frames * DEFAULT_S_PER_FRAME
+                todo.append(Job(spec, seed, tuple(missing), params, criterion, s.name,
+                                s.frames, limit))
             elif progress:
                 progress(s.frames)
-    frames_of = {_key(spec): s.frames for spec, s in zip(specs, scenarios, strict=True)}
     write_json(path, assemble(label, trackers, sequences, runs, params, criterion))
     # Longest first, so that the last job to finish is a short one.
-    todo.sort(key=lambda job: -frames_of[_key(job[0])])
-    for job, (new, pictures) in executors.run(run_job, todo, executor, jobs, address):
-        failure_strips.write(out, new, pictures)
-        runs += new
-        write_json(path, assemble(label, trackers, sequences, runs, params, criterion))
-        if progress:
-            progress(frames_of[_key(job[0])])
+    todo.sort(key=lambda job: -job.frames)
+    with closing(executors.run(run_job, todo, executor, jobs, address, status)) as finished:
+        for job, (new, pictures) in finished:
+            failure_strips.write(out, new, pictures)
+            runs += new
+            write_json(path, assemble(label, trackers, sequences, runs, params, criterion))
+            if progress:
+                progress(job.frames)
     return assemble(label, trackers, sequences, runs, params, criterion)
-
-
-def _key(spec) -> str:
-    """A job's scenario spec as a dictionary key (a name or path, or a scenario's name)."""
-    return spec.name if isinstance(spec, Scenario) else str(spec)

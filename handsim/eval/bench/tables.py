@@ -153,17 +153,32 @@ def plot_table2(results: Mapping, path: Path) -> None:
     plt.close(fig)
 
 
+def pooled_precision(runs: Sequence[Mapping]) -> tuple[np.ndarray, float, float | None]:
+    """Precision curve, precision at 20 px and mean centre error [px] of ``runs`` together:
+    over all their judged frames (each run weighted by its judged frames; a failed run's are
+    misses, :mod:`handsim.eval.scoring.score`). The error is None where no run has one."""
+    w = np.array([r["judged_frames"] for r in runs], float)
+    if not len(runs) or w.sum() <= 0:
+        return np.zeros(len(score.CURVE_PX)), 0.0, None
+    curve = np.average(np.array([r["precision_curve"] for r in runs], float), axis=0, weights=w)
+    p20 = float(np.average([r["precision_20px"] for r in runs], weights=w))
+    errs = [(r["mean_center_error_px"], wi) for r, wi in zip(runs, w, strict=True)
+            if r.get("mean_center_error_px") is not None]
+    err = float(np.average([a for a, _ in errs], weights=[b for _, b in errs])) \
+        if errs and sum(b for _, b in errs) > 0 else None
+    return curve, p20, err
+
+
 def plot_precision(results: Mapping, path: Path) -> None:
-    """OTB precision curves: share of frames within a centre-error threshold, per tracker."""
+    """OTB precision curves: share of judged frames within a centre-error threshold, per
+    tracker (frames without an answer and failed runs count as misses)."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6, 4.5), dpi=100)
     for t in results["trackers"]:
         runs = [r for r in results["runs"] if r["tracker"] == t]
         if not runs:
             continue
-        w = np.array([r["frames"] - r["start"] for r in runs], float)
-        curve = np.average(np.array([r["precision_curve"] for r in runs]), axis=0, weights=w)
-        p20 = np.average([r["precision_20px"] for r in runs], weights=w)
+        curve, p20, _ = pooled_precision(runs)
         ax.plot(score.CURVE_PX, curve, label=f"{t} [{p20:.2f} at 20 px]")
     ax.axvline(score.PRECISION_PX, color="grey", lw=0.8, ls="--")
     ax.set_xlabel("centre error threshold [px]")

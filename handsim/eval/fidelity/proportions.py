@@ -19,6 +19,7 @@ import cv2
 import numpy as np
 
 from handsim.errors import HandsimError
+from handsim.io.opencv_paths import opencv_name
 from handsim.world import anatomy
 
 WIDTH_AT = 0.6  # along the proximal phalanx, from the MCP
@@ -81,7 +82,9 @@ def measure_file(path: Path) -> dict[str, np.ndarray]:
         for key, v in anatomy.ratios(kp).items():
             values.setdefault(key, []).append(v)
         picture = path.parent / str(name)
-        image = cv2.imread(str(picture)) if picture.suffix and picture.is_file() else None
+        image = None
+        if picture.suffix and picture.is_file():
+            image = cv2.imread(opencv_name("image", picture))
         if image is not None:
             for finger, w in zip(anatomy.FINGERS, finger_widths(image, kp), strict=True):
                 if np.isfinite(w):

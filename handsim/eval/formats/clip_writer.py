@@ -15,6 +15,7 @@ from handsim.errors import HandsimError
 from handsim.eval.formats.masks import MaskWriter
 from handsim.eval.formats.outputs import atomic
 from handsim.eval.formats.truth_csv import KEYPOINT_HEADER, TRUTH_HEADER, keypoint_row, truth_row
+from handsim.io.opencv_paths import opencv_name
 
 #: Contact sheet: thumbnails per row, rows, thumbnail width [px].
 SHEET_COLS, SHEET_ROWS, THUMB_W = 4, 3, 320
@@ -22,7 +23,8 @@ SHEET_COLS, SHEET_ROWS, THUMB_W = 4, 3, 320
 
 def open_video(path: Path, fps: float, size: tuple[int, int]) -> cv2.VideoWriter:
     """An mp4v writer (OpenCV's wheels carry no H.264 encoder); errors name the problem."""
-    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps, size)
+    writer = cv2.VideoWriter(opencv_name("video", path), cv2.VideoWriter_fourcc(*"mp4v"), fps,
+                             size)
     if not writer.isOpened():
         raise HandsimError(f"cannot write video {path}: use a .mp4 name in a writable folder")
     return writer
@@ -77,8 +79,12 @@ def render_clip(env, seed: int, out: Path, truth: Path, preview: Path | None,
     the 21 hand keypoints per frame (CSV, see
     :data:`~handsim.eval.formats.truth_csv.KEYPOINT_HEADER`), for pose estimators. Every output is
     written under a temporary name and renamed into place once the whole clip is rendered: an
-    interrupted render leaves no output at all. The frames are :func:`rollout`'s.
+    interrupted render leaves no output at all. The frames are :func:`rollout`'s. A name OpenCV
+    cannot take (:mod:`handsim.io.opencv_paths`) is refused before anything is written.
     """
+    for what, path in (("video", out), ("frames folder", frames_dir), ("preview", preview)):
+        if path is not None:
+            opencv_name(what, path)
     scenario = env.unwrapped.scenario
     h, w = env.observation_space.shape[:2]
     shown, picked = sheet_frames(scenario.frames), []
@@ -100,7 +106,7 @@ def render_clip(env, seed: int, out: Path, truth: Path, preview: Path | None,
                 bgr = cv2.cvtColor(obs, cv2.COLOR_RGB2BGR)
                 writer.write(bgr)
                 if tmp_frames is not None:
-                    cv2.imwrite(str(tmp_frames / f"{frame:06d}.png"), bgr)
+                    cv2.imwrite(opencv_name("frame", tmp_frames / f"{frame:06d}.png"), bgr)
                 if mask_writer is not None:
                     mask_writer.write(env.unwrapped.hand_mask())
                 rows.writerow(truth_row(frame, info))
@@ -118,7 +124,7 @@ def render_clip(env, seed: int, out: Path, truth: Path, preview: Path | None,
         if preview is not None:
             with atomic(preview) as tmp_preview:
                 sheet = cv2.cvtColor(contact_sheet(picked), cv2.COLOR_RGB2BGR)
-                if not cv2.imwrite(str(tmp_preview), sheet):
+                if not cv2.imwrite(opencv_name("preview", tmp_preview), sheet):
                     raise HandsimError(f"cannot write contact sheet {preview}: use a .png name")
     return {"frames": scenario.frames, "over_face_frames": over_face,
             "seconds": scenario.frames / scenario.camera.fps}

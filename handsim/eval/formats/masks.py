@@ -85,6 +85,18 @@ class PackedMasks:
     def __len__(self) -> int:
         return self.shape[0]
 
+    def boxes(self) -> np.ndarray:
+        """(N, 4) float: each frame's hand box (x, y, w, h) [px] as the truth CSV gives it (the
+        hand pixels' bounds), NaN where a mask is empty."""
+        rows = self.bits.any(axis=2)  # (N, H)
+        cols = np.unpackbits(np.bitwise_or.reduce(self.bits, axis=1), axis=-1)
+        cols = cols[:, :self.shape[2]].astype(bool)  # (N, W)
+        out = np.full((len(self), 4), np.nan)
+        for k in np.flatnonzero(rows.any(axis=1)):
+            ys, xs = np.flatnonzero(rows[k]), np.flatnonzero(cols[k])
+            out[k] = xs[0], ys[0], xs[-1] - xs[0] + 1, ys[-1] - ys[0] + 1
+        return out
+
     def contains(self, k: int, x: int, y: int) -> bool:
         """Whether pixel (x, y) of frame ``k`` is on the hand (False outside the frame)."""
         h, w = self.shape[1:]
@@ -116,3 +128,27 @@ def load_masks(path: Path) -> PackedMasks:
         raise HandsimError(f"masks {path} are inconsistent (bits {bits.shape}, shape {shape}); "
                            "write them again with handtrack render --masks")
     return PackedMasks(bits, shape)
+
+
+#: [px] how far a mask's box may lie from the truth's box of its frame: both are the same hand
+#: pixels' bounds in whole pixels when written together by ``handtrack render``.
+BOX_TOLERANCE_PX = 1.0
+
+
+def check_masks_match(masks: PackedMasks, boxes: np.ndarray, masks_name: str,
+                      truth_name: str) -> None:
+    """Refuse masks that are not of the clip whose truth ``boxes`` (N, 4) are: another number
+    of frames, or a hand elsewhere in a frame whose truth has a box (masks of another clip)."""
+    if len(masks) != len(boxes):
+        raise HandsimError(f"{masks_name} holds {len(masks)} masks but {truth_name} has "
+                           f"{len(boxes)} frames: give the masks rendered with this clip")
+    mine = masks.boxes()
+    judged = np.isfinite(boxes).all(axis=1)
+    off = judged & ~(np.abs(mine - boxes) <= BOX_TOLERANCE_PX).all(axis=1)
+    if off.any():
+        k = int(np.flatnonzero(off)[0])
+        where = "no hand" if np.isnan(mine[k]).any() else \
+            f"the hand at {[int(v) for v in mine[k]]}"
+        raise HandsimError(f"{masks_name} do not belong to the clip of {truth_name}: frame {k} "
+                           f"has {where} in the masks, at {[int(v) for v in boxes[k]]} (x, y, "
+                           "w, h) in the truth; give the masks rendered with this clip")

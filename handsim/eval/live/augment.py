@@ -27,6 +27,7 @@ from handsim.io.face_finder import FaceCascade
 from handsim.io.plate import measure_plate
 from handsim.io.video import fit_frame
 from handsim.world.scenario import Scenario
+from tracker.api import check_result
 from tracker.live.status import frame_status
 
 #: The camera's first this many seconds are the plate the hand is matched to.
@@ -104,10 +105,11 @@ def augment(frames: Iterator[np.ndarray], fps: float, name: str, scenario: Scena
                 rec.truth(k, info)
                 if start is None and info["hand_visible_fraction"] >= 1.0:
                     start = k  # as the bench starts: the true box, once the hand is whole
-                    result = t.init(obs, tuple(int(v) for v in info["hand_bbox"]))
+                    result = check_result(tracker, t.init(obs, tuple(
+                        int(v) for v in info["hand_bbox"])))
                 elif start is not None:
                     c0 = time.perf_counter()
-                    result = t.update(obs)
+                    result = check_result(tracker, t.update(obs))
                     spent += time.perf_counter() - c0
                 hit = rec.judge(k, env, result, criterion, start)
                 rows.writerow(_row(k, (time.perf_counter() - t0) * 1e3, result, info, hit))

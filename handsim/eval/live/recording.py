@@ -18,6 +18,7 @@ import numpy as np
 
 from handsim.errors import HandsimError
 from handsim.io.face_finder import FaceCascade
+from handsim.io.opencv_paths import opencv_name
 from handsim.io.video import fit_frame
 from handsim.world.chromaticity import skin_locus_mask
 
@@ -77,7 +78,8 @@ def record(frames: Iterable[np.ndarray], count: int, out: Path,
         if n >= count:
             break
         path = partial / f"{n:06d}.png"
-        if not cv2.imwrite(str(path), cv2.cvtColor(frame, cv2.COLOR_RGB2BGR)):
+        bgr = cv2.cvtColor(frame, cv2.COLOR_RGB2BGR)
+        if not cv2.imwrite(opencv_name("plate frame", path), bgr):
             raise HandsimError(f"cannot write {path}: is the disk full?")
         n += 1
         if progress:
@@ -92,7 +94,8 @@ def record(frames: Iterable[np.ndarray], count: int, out: Path,
 def read_back(folder: Path) -> Iterator[np.ndarray]:
     """The recorded frames, in order, as RGB."""
     for f in sorted(folder.glob("*.png")):
-        yield cv2.cvtColor(cv2.imread(str(f), cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB)
+        bgr = cv2.imread(opencv_name("plate frame", f), cv2.IMREAD_COLOR)
+        yield cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
 
 
 def check(frames: Iterable[np.ndarray]) -> PlateCheck:

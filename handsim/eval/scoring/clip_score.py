@@ -14,11 +14,11 @@ from pathlib import Path
 import numpy as np
 
 from handsim.errors import HandsimError
-from handsim.eval.formats.masks import load_masks
+from handsim.eval.formats.masks import check_masks_match, load_masks
 from handsim.eval.formats.truth_csv import read_truth
 from handsim.eval.scoring import score
 from handsim.eval.scoring.sequence import failure, is_user
-from tracker.api import MIN_BOX_PX
+from tracker.api import MIN_BOX_PX, ProtocolError, check_result
 from tracker.registry import DEFAULT
 
 
@@ -53,6 +53,8 @@ def score_clip(video: str, truth_path: Path, tracker_name: str = DEFAULT,
         if masks is not None and masks.shape[1:] != (h, w):
             raise HandsimError(f"{masks_path} holds {masks.shape[2]}x{masks.shape[1]} masks, "
                                f"the frames of {video} are {w}x{h}")
+        if masks is not None:
+            check_masks_match(masks, truth.box, str(masks_path), str(truth_path))
         start = score.start_frame(truth.visible)
         if start is None:
             raise HandsimError(f"{truth_path}: the target is never fully visible (no row with "
@@ -60,12 +62,17 @@ def score_clip(video: str, truth_path: Path, tracker_name: str = DEFAULT,
         box = _start_box(truth.box[start], w, h, truth_path, start)
         if criterion not in ("hull", "mask"):
             raise HandsimError(f"criterion must be hull or mask, got {criterion!r}")
-        run, n = _run(src, t, truth, masks, start, box, video, truth_path, masks_path,
-                      criterion)
+        run, n = _run(src, (tracker_name, t), truth, masks, start, box, video, truth_path,
+                      masks_path, criterion)
     except HandsimError:
         raise
+    except ProtocolError as exc:  # a bad answer: its line names the tracker
+        if not is_user(tracker_name):
+            raise
+        raise HandsimError(str(exc)) from None
     except ValueError as exc:  # a tracker refusing the clip's frames (too small, not RGB)
-        raise HandsimError(f"{video}: {exc}") from None
+        raise HandsimError(failure(tracker_name, exc) if is_user(tracker_name)
+                           else f"{video}: tracker {tracker_name}: {exc}") from None
     except Exception as exc:
         if not is_user(tracker_name):
             raise
@@ -84,14 +91,18 @@ def _start_box(box: np.ndarray, w: int, h: int, truth_path: Path, k: int) -> tup
     x0, y0 = max(box[0], 0.0), max(box[1], 0.0)
     x1, y1 = min(box[0] + box[2], float(w)), min(box[1] + box[3], float(h))
     if x1 - x0 < MIN_BOX_PX or y1 - y0 < MIN_BOX_PX:
-        raise HandsimError(f"{truth_path} frame {k}: the start box {list(box)} covers less than "
-                           f"{MIN_BOX_PX}x{MIN_BOX_PX} px of the {w}x{h} frame; fix that row")
+        raise HandsimError(f"{truth_path} frame {k}: the start box {np.round(box, 2).tolist()} "
+                           f"covers less than {MIN_BOX_PX}x{MIN_BOX_PX} px of the {w}x{h} frame; "
+                           "fix that row")
     xi, yi = int(np.floor(x0)), int(np.floor(y0))
     return xi, yi, int(np.floor(x1)) - xi, int(np.floor(y1)) - yi
 
 
-def _run(src, t, truth, masks, start, box, video, truth_path, masks_path, criterion
+def _run(src, named, truth, masks, start, box, video, truth_path, masks_path, criterion
          ) -> tuple[dict, int]:
+    """``named`` (name, tracker) on the frames of ``src``: its run's metrics, and the number
+    of frames; every answer checked (:func:`tracker.api.check_result`)."""
+    name, t = named
     n = 0
     centroids, lost, on = [], [], []
     spent = 0.0
@@ -109,11 +120,11 @@ def _run(src, t, truth, masks, start, box, video, truth_path, masks_path, criter
             on.append(False)
             continue
         if k == start:
-            r = t.init(frame, box)
+            r = check_result(name, t.init(frame, box))
             c = truth.centroid[k]
         else:
             c0 = time.perf_counter()
-            r = t.update(frame)
+            r = check_result(name, t.update(frame))
             spent += time.perf_counter() - c0
             c = np.array(r.centroid)
         centroids.append(tuple(c))
@@ -126,7 +137,8 @@ def _run(src, t, truth, masks, start, box, video, truth_path, masks_path, criter
     run = score.score_run(start=start, centroids=c, on_hand=np.array(on), lost=np.array(lost),
                           truth_centroids=truth.centroid[:n], visible=truth.visible[:n],
                           over_face=np.zeros(n, bool), speed=np.nan_to_num(speed),
-                          posture=["unknown"] * n, light=np.ones(n), seconds=spent)
+                          posture=["unknown"] * n, light=np.ones(n), seconds=spent,
+                          frame_size=src.size)
     return run, n
 
 

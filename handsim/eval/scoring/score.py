@@ -7,6 +7,14 @@ blank row in a real clip's truth) are not judged and never count as losses. The 
 first judged frame where the tracker's centroid is off the hand mask (wrist and arm skin are not
 hand) or it has declared itself lost; its tracking length is the judged frames before that. The
 start frame counts: a tracker off the hand at its first judged update has tracked 1 frame.
+
+A judged frame without an answer (the tracker lost, or a non-finite centroid) is a miss in
+every metric: off the hand, outside every precision threshold, and its centre error is the
+frame's diagonal (:func:`miss_error`: as far as an answer inside the frame can be from the
+hand), so the mean centre error stays finite and a tracker that answers nothing scores worst.
+A failed run (a user's tracker that raised or broke the protocol) counts as having answered
+nothing at all: tracked 0, on the hand 0, precision 0 at every threshold, centre error the
+diagonal.
 """
 
 from __future__ import annotations
@@ -14,6 +22,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+
+from handsim.world.camera import FRAME_H, FRAME_W
 
 #: OTB's precision threshold [px], and the thresholds of the stored precision curve.
 PRECISION_PX = 20.0
@@ -62,22 +72,41 @@ def tracking_length(on_target: np.ndarray, start: int, judged: np.ndarray | None
     return int(np.count_nonzero(judged[start:end]))
 
 
+def miss_error(frame_size: tuple[int, int]) -> float:
+    """The centre error [px] of a judged frame without an answer: the diagonal of the
+    (width, height) frame."""
+    return float(np.hypot(*frame_size))
+
+
+def answered(centroids: np.ndarray, lost: np.ndarray) -> np.ndarray:
+    """(N,) bool: frames with an answer (not declared lost, a finite centroid)."""
+    return ~np.asarray(lost, bool) & np.isfinite(np.asarray(centroids, float)).all(axis=1)
+
+
 def centre_errors(centroids: np.ndarray, truth: np.ndarray) -> np.ndarray:
     """(N,) distance [px] from each output centroid to the true hand centroid (NaN if unseen)."""
     d = np.asarray(centroids, float) - np.asarray(truth, float)
     return np.hypot(d[:, 0], d[:, 1])
 
 
+def judged_errors(centroids: np.ndarray, truth: np.ndarray, answers: np.ndarray,
+                  judged: np.ndarray, frame_size: tuple[int, int]) -> np.ndarray:
+    """(N,) centre error [px] of each judged frame: the distance for an answer,
+    :func:`miss_error` for a frame without one; NaN for a frame that is not judged."""
+    e = np.where(answers, centre_errors(centroids, truth), miss_error(frame_size))
+    return np.where(judged, e, np.nan)
+
+
 def precision(errors: np.ndarray, threshold: float = PRECISION_PX) -> float:
-    """OTB precision: the share of frames with a visible hand whose error is within threshold."""
-    e = np.asarray(errors, float)
-    e = e[np.isfinite(e)]
-    return float(np.mean(e <= threshold)) if len(e) else 0.0
+    """OTB precision: the share of judged frames whose error is within threshold (NaN marks a
+    frame that is not judged; an infinite error is a miss)."""
+    return float(precision_curve(errors, np.array([threshold]))[0])
 
 
 def precision_curve(errors: np.ndarray, thresholds: np.ndarray) -> np.ndarray:
+    """:func:`precision` at each of ``thresholds`` [px] (0 everywhere without judged frames)."""
     e = np.asarray(errors, float)
-    e = e[np.isfinite(e)]
+    e = e[~np.isnan(e)]
     if not len(e):
         return np.zeros(len(thresholds))
     return (e[None, :] <= np.asarray(thresholds)[:, None]).mean(axis=1)
@@ -108,19 +137,27 @@ def loss_cause(frame: int, visible: np.ndarray, over_face: np.ndarray, speed: np
 def score_run(*, start: int, centroids: np.ndarray, on_hand: np.ndarray, lost: np.ndarray,
               truth_centroids: np.ndarray, visible: np.ndarray, over_face: np.ndarray,
               speed: np.ndarray, posture: Sequence[str], light: np.ndarray,
-              seconds: float) -> dict:
+              seconds: float, frame_size: tuple[int, int] = (FRAME_W, FRAME_H),
+              failed_at: int | None = None) -> dict:
     """All per-run metrics of one tracker on one sequence (arrays indexed by frame).
 
-    Rates (on-hand fraction, precision, centre error) are over the judged frames from the start.
+    Rates (on-hand fraction, precision, centre error) are over the judged frames from the
+    start; a frame without an answer is a miss in each (its error :func:`miss_error` of the
+    (width, height) ``frame_size`` [px]). A run that failed at frame ``failed_at`` answered
+    nothing: it scores 0 in every metric, its centre error the miss error, and it is lost
+    there (cause ``failed``).
     """
-    on_target = np.asarray(on_hand, bool) & ~np.asarray(lost, bool)
     judged = judged_frames(visible, truth_centroids)
     judged[start] = True
-    length = tracking_length(on_target, start, judged)
-    lost_at = first_loss(on_target, judged, start)
+    answers = answered(centroids, lost)
+    if failed_at is not None:
+        answers[:] = False
+    on_target = np.asarray(on_hand, bool) & answers
+    on_target[start] = failed_at is None  # the start box is the truth's
+    length = tracking_length(on_target, start, judged) if failed_at is None else 0
+    lost_at = first_loss(on_target, judged, start) if failed_at is None else failed_at
     n = len(on_hand)
-    errors = centre_errors(centroids, truth_centroids)[start:]
-    errors[~judged[start:]] = np.nan
+    errors = judged_errors(centroids, truth_centroids, answers, judged, frame_size)[start:]
     updates = max(n - start - 1, 1)
     return {
         "frames": n,
@@ -130,10 +167,9 @@ def score_run(*, start: int, centroids: np.ndarray, on_hand: np.ndarray, lost: n
         "on_hand_fraction": round(float(np.mean(on_target[start:][judged[start:]])), 6),
         "precision_20px": round(precision(errors), 6),
         "precision_curve": [round(float(v), 4) for v in precision_curve(errors, CURVE_PX)],
-        "mean_center_error_px": round(float(np.nanmean(errors)), 3)
-        if np.isfinite(errors).any() else None,
+        "mean_center_error_px": round(float(np.nanmean(errors)), 3),
         "ms_per_frame": round(seconds / updates * 1e3, 3),
         "lost_at": lost_at,
-        "lost_cause": None if lost_at is None else loss_cause(lost_at, visible, over_face,
-                                                               speed, posture, light),
+        "lost_cause": "failed" if failed_at is not None else None if lost_at is None else
+        loss_cause(lost_at, visible, over_face, speed, posture, light),
     }

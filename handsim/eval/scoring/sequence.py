@@ -3,8 +3,10 @@
 The simulator costs more than a tracker, so a sequence is rendered once and each frame goes to
 all trackers in turn. A user's tracker (a plugin or an import path) that cannot be made, breaks
 the protocol or raises is not a crash of the bench: its run on that sequence is recorded as
-failed (``failed``: one line saying why, ``tracked_frames`` 0) and the others go on. A built-in
-tracker that raises is a bug here, and raises.
+failed (``failed``: one line saying why; it scores 0 in every metric) and the others go on. A
+built-in tracker that raises or breaks the protocol is a bug here, and raises. Every answer is
+checked where it is given (:func:`tracker.api.check_result`), and each user's tracker is shown
+its own copy of the frame, so that no tracker changes what the others see.
 
 An ``observer`` may watch the run as it goes (the bench's failure strips keep a thumbnail of
 each frame and every tracker's output): it is shown each frame with the environment, and each
@@ -78,9 +80,12 @@ def failure(name: str, exc: BaseException) -> str:
 
 def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] | None = None,
                  seed: int | None = None, criterion: str = DEFAULT_CRITERION,
-                 observer: Observer | None = None) -> list[dict]:
+                 observer: Observer | None = None, watch=None) -> list[dict]:
     """Render one sequence (a scenario name, path or object; ``seed`` default: the scenario's)
-    and score each tracker on it; one run dict per tracker. ``observer`` watches it run.
+    and score each tracker on it; one run dict per tracker. ``observer`` watches it run;
+    ``watch`` (a bench worker's :class:`handsim.eval.bench.workers.Watch`) makes the trackers,
+    timing each call, and names the user trackers (``gone``: frame, line) that failed by ending
+    an earlier attempt at this sequence: they are not run again.
 
     Each run is scored by both criteria (``criteria``: ``hull`` and ``mask``); its top-level
     ``tracked_frames``, ``judged_frames``, ``on_hand_fraction``, ``lost_at`` and
@@ -94,9 +99,13 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
     seed = sc.seed if seed is None else seed
     n = sc.frames
     made, failed = {}, {}
+    make = tracker.make if watch is None else watch.make
     for name in trackers:
+        if watch is not None and name in watch.gone:
+            failed[name] = watch.gone[name]
+            continue
         try:
-            made[name] = tracker.make(name, **(params or {}).get(name, {}))
+            made[name] = make(name, **(params or {}).get(name, {}))
         except Exception as exc:
             if not is_user(name):
                 raise
@@ -123,7 +132,8 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
                 start = k
                 box = tuple(int(v) for v in info["hand_bbox"])
                 for name, t in list(made.items()):
-                    r = _guard(made, failed, name, k, t.init, obs, box)
+                    r = _guard(made, failed, name, k, _checked(name, t.init),
+                               _shown(name, t, obs), box)
                     if r is not None:
                         if observer is not None:
                             observer.output(name, k, r)
@@ -133,7 +143,7 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
             continue
         for name, t in list(made.items()):
             t0 = time.perf_counter()
-            r = _guard(made, failed, name, k, t.update, obs)
+            r = _guard(made, failed, name, k, _checked(name, t.update), _shown(name, t, obs))
             out[name]["s"] += time.perf_counter() - t0
             if r is not None:
                 out[name]["c"][k], out[name]["lost"][k] = r.centroid, r.lost
@@ -151,12 +161,10 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
         o = out[name]
         by = {c: score.score_run(start=start, centroids=o["c"], on_hand=o[c], lost=o["lost"],
                                  truth_centroids=truth, visible=visible, over_face=over_face,
-                                 speed=speed, posture=posture, light=light, seconds=o["s"])
+                                 speed=speed, posture=posture, light=light, seconds=o["s"],
+                                 frame_size=(obs.shape[1], obs.shape[0]),
+                                 failed_at=failed[name][0] if name in failed else None)
               for c in CRITERIA}
-        if name in failed:
-            at, why = failed[name]
-            for c in CRITERIA:
-                by[c].update(tracked_frames=0, lost_at=at, lost_cause="failed")
         run = {"sequence": sc.name, "seed": seed, "type": sc.type, "tracker": name,
                **by[criterion],
                "criteria": {c: {k: by[c][k] for k in score.CRITERION_KEYS} for c in CRITERIA}}
@@ -164,6 +172,24 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
             run["failed"] = failed[name][1]
         runs.append(run)
     return runs
+
+
+def _shown(name: str, t, obs: np.ndarray) -> np.ndarray:
+    """The frame tracker ``name`` is shown: built-in trackers share ``obs`` (they never write
+    it); a user's gets its own read-only copy (:func:`tracker.api.private_frame`; a
+    :class:`tracker.api.Wrapped` tracker makes it itself), so that what one draws into its
+    frame cannot change what the trackers after it see, nor their scores."""
+    from tracker.api import Wrapped, private_frame
+
+    return obs if not is_user(name) or isinstance(t, Wrapped) else private_frame(obs)
+
+
+def _checked(name: str, call):
+    """``call`` with its answer checked (:func:`tracker.api.check_result`): a bad answer is a
+    ``ProtocolError`` naming the tracker where it is given."""
+    from tracker.api import check_result
+
+    return lambda *args: check_result(name, call(*args))
 
 
 def _guard(made: dict, failed: dict, name: str, frame: int, call, *args):
