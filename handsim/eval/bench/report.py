@@ -30,12 +30,13 @@ body{font:14px/1.45 system-ui,-apple-system,"Segoe UI",sans-serif;margin:0 auto;
 max-width:1240px;color:#1d232a;background:#f6f7f9}
 h1{font-size:22px;margin:0 0 4px}h2{font-size:18px;margin:28px 0 8px;border-bottom:1px solid #ccd}
 h3{font-size:15px;margin:18px 0 6px}p.lead{margin:0 0 10px;color:#445}
-table{border-collapse:collapse;margin:6px 0 10px;background:#fff;font-size:13px}
+table{border-collapse:collapse;margin:6px 0 10px;background:#fff;font-size:13px;display:block;
+overflow-x:auto;max-width:max-content}
 th,td{border:1px solid #d5d9e0;padding:3px 7px;text-align:right;white-space:nowrap}
 th:first-child,td:first-child{text-align:left}th{background:#eceff3}
 tr.paper td{color:#667;background:#f8f8fb;font-style:italic}td.outside{color:#b00;font-weight:600}
 td.kept{background:#e3f4e3;color:#185c18}td.lost{background:#fde3e1}td.lost a{color:#a0140c}
-td.failed{background:#3b3f46;color:#fff}td small{color:#555}
+td.failed{background:#3b3f46;color:#fff}td small{color:#555;display:block;font-size:11px;white-space:normal;overflow-wrap:anywhere}
 td.why{text-align:left;white-space:normal}
 img.plot{max-width:100%;background:#fff;border:1px solid #d5d9e0;margin:4px 0}
 figure.loss{margin:10px 0 16px;padding:8px;background:#fff;border:1px solid #d5d9e0;border-left:5px
