@@ -149,7 +149,7 @@ def test_the_map_step_keeps_the_hand_as_many_map_px_across_however_near_it_is():
 
 def test_motion_spreads_the_same_frame_distance_on_any_map_step():
     # One moving pixel on a map of every s-th pixel: the motion mark covers about 4 frame px
-    # either way whatever s is (at s = 2 the 5 x 5 this flock was first set with).
+    # either way whatever s is (at s = 2, MSEPF's 5 x 5 square).
     for s, side in ((1, 9), (2, 5), (3, 3), (10, 1)):
         gray = np.zeros((21, 21), np.uint8)
         gray[10, 10] = 200

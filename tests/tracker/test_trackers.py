@@ -83,8 +83,8 @@ def test_htfoa_splits_at_a_held_third_merges_into_the_moving_part_and_fof_is_lef
     for r, hand_x in steps[merged:]:
         assert abs(r.centroid[0] - hand_x) < 15
         assert (r.points[:, 0] < DISTRACTOR[0]).all()
-    # FoF on the same clip, at the same frame: its mean trails toward the obstacle (less than
-    # before HandVu's re-seeding: copies of the lost features land on skin around the centre).
+    # FoF on the same clip, at the same frame: its mean trails toward the obstacle (held back by
+    # HandVu's re-seeding: copies of the lost features land on skin around the centre).
     _, fof = _drag(synthetic, "fof")
     r, hand_x = fof[merged]
     assert hand_x + 5 < r.centroid[0] < (DISTRACTOR[0] + DISTRACTOR[2]) / 2
