@@ -20,7 +20,8 @@ def _bench(suite, out, trackers, *extra):
                  *extra])
 
 
-@pytest.mark.parametrize("jobs", ["1", pytest.param("2", marks=pytest.mark.slow)])  # 2: a pool
+@pytest.mark.slow  # a user tracker runs in a worker process, whatever --jobs
+@pytest.mark.parametrize("jobs", ["1", "2"])
 def test_a_crashing_user_tracker_is_recorded_and_the_others_are_intact(suite, tmp_path, capsys,
                                                                       jobs):
     assert _bench(suite, tmp_path / "alone", "camshift", "--jobs", "1") == 0

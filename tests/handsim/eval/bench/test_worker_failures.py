@@ -129,6 +129,7 @@ def test_a_call_that_never_returns_is_stopped_at_the_time_limit(short_suite, tmp
     assert _strip([r for r in runs if r["tracker"] == "camshift"]) == alone
 
 
+@pytest.mark.slow
 def test_a_slow_tracker_shows_which_frame_it_is_at(short_suite, tmp_path):
     suite, _ = short_suite
     seen: list[str] = []
@@ -190,6 +191,7 @@ def test_jobs_is_capped_by_the_number_of_jobs(short_suite, tmp_path):
     assert 1 <= max(counts) <= 3  # 2 workers for 2 jobs, and spawn's resource tracker
 
 
+@pytest.mark.slow
 def test_resume_runs_a_fixed_plugins_failed_runs_again(short_suite, tmp_path, monkeypatch):
     suite, _ = short_suite
     name, out = "user_trackers:BrokenWhile", tmp_path / "out"
