@@ -232,12 +232,17 @@ class HandTrackingEnv(gym.Env):
         return np.array([bool(np.all(np.isfinite(p))) and self._contains(p, criterion)
                          for p in pts], bool)
 
+    def hand_hull(self) -> np.ndarray | None:
+        """(K, 1, 2) int32 convex hull of the current frame's visible hand [px], None if unseen;
+        made once a frame, when first asked (the ``hull`` criterion and the bench's strips)."""
+        if self._hull is None:
+            self._hull = (gt.hand_hull(self._truth),)
+        return self._hull[0]
+
     def _contains(self, point: np.ndarray, criterion: str) -> bool:
         if criterion == "mask":
             return gt.on_hand(self._truth, point)
-        if self._hull is None:
-            self._hull = (gt.hand_hull(self._truth),)  # once per frame, when first asked
-        return gt.in_hull(self._hull[0], point)
+        return gt.in_hull(self.hand_hull(), point)
 
     # -- internals ------------------------------------------------------------------------------
     def _begin(self, fixed: dict | None) -> np.ndarray:

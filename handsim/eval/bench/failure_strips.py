@@ -21,7 +21,6 @@ import cv2
 import numpy as np
 
 from handsim.eval.formats.outputs import atomic
-from handsim.render.ground_truth import mask_hull
 
 #: The folder of strips and clips beside results.json, and their suffixes.
 FAILURES = "failures"
@@ -60,10 +59,8 @@ class FrameLog:
         ok, buf = cv2.imencode(".jpg", cv2.cvtColor(small, cv2.COLOR_RGB2BGR),
                                [cv2.IMWRITE_JPEG_QUALITY, LOG_JPEG_QUALITY])
         self.jpegs[k] = buf.tobytes()
-        mask = env.hand_mask()
-        hull = mask_hull(mask.view(np.uint8)) if mask.any() else None
         self.truth[k] = (tuple(info["hand_centroid"]), tuple(int(v) for v in info["hand_bbox"]),
-                         hull)
+                         env.hand_hull())
 
     def output(self, name: str, k: int, result) -> None:
         self.outputs.setdefault(name, {})[k] = (tuple(result.centroid), tuple(result.box))

@@ -36,7 +36,8 @@ th,td{border:1px solid #d5d9e0;padding:3px 7px;text-align:right;white-space:nowr
 th:first-child,td:first-child{text-align:left}th{background:#eceff3}
 tr.paper td{color:#667;background:#f8f8fb;font-style:italic}td.outside{color:#b00;font-weight:600}
 td.kept{background:#e3f4e3;color:#185c18}td.lost{background:#fde3e1}td.lost a{color:#a0140c}
-td.failed{background:#3b3f46;color:#fff}td small{color:#555;display:block;font-size:11px;white-space:normal;overflow-wrap:anywhere}
+td.failed{background:#3b3f46;color:#fff}
+td small{color:#555;display:block;font-size:11px;white-space:normal;overflow-wrap:anywhere}
 td.why{text-align:left;white-space:normal}
 img.plot{max-width:100%;background:#fff;border:1px solid #d5d9e0;margin:4px 0}
 figure.loss{margin:10px 0 16px;padding:8px;background:#fff;border:1px solid #d5d9e0;border-left:5px

@@ -24,6 +24,7 @@ import numpy as np
 from handsim.errors import HandsimError
 from handsim.eval.scoring import score
 from handsim.render.ground_truth import CRITERIA
+from tracker.api import Wrapped, check_result, private_frame
 
 #: Every run is scored by both criteria (:data:`handsim.render.ground_truth.CRITERIA`);
 #: ``hull``, what a person judging by eye counts as on the hand, is the bench's default.
@@ -110,6 +111,9 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
             if not is_user(name):
                 raise
             failed[name] = (0, failure(name, exc))
+    # A user's tracker gets its own read-only copy of each frame (a Wrapped one makes it
+    # itself), so that what it draws cannot change what the others see, nor their scores.
+    private = {name for name, t in made.items() if is_user(name) and not isinstance(t, Wrapped)}
     truth = np.full((n, 2), np.nan)
     visible, over_face, speed, light = (np.zeros(n) for _ in range(4))
     posture: list[str] = []
@@ -132,8 +136,8 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
                 start = k
                 box = tuple(int(v) for v in info["hand_bbox"])
                 for name, t in list(made.items()):
-                    r = _guard(made, failed, name, k, _checked(name, t.init),
-                               _shown(name, t, obs), box)
+                    shown = private_frame(obs) if name in private else obs
+                    r = _guard(made, failed, name, k, t.init, shown, box)
                     if r is not None:
                         if observer is not None:
                             observer.output(name, k, r)
@@ -143,7 +147,8 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
             continue
         for name, t in list(made.items()):
             t0 = time.perf_counter()
-            r = _guard(made, failed, name, k, _checked(name, t.update), _shown(name, t, obs))
+            shown = private_frame(obs) if name in private else obs
+            r = _guard(made, failed, name, k, t.update, shown)
             out[name]["s"] += time.perf_counter() - t0
             if r is not None:
                 out[name]["c"][k], out[name]["lost"][k] = r.centroid, r.lost
@@ -174,29 +179,12 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
     return runs
 
 
-def _shown(name: str, t, obs: np.ndarray) -> np.ndarray:
-    """The frame tracker ``name`` is shown: built-in trackers share ``obs`` (they never write
-    it); a user's gets its own read-only copy (:func:`tracker.api.private_frame`; a
-    :class:`tracker.api.Wrapped` tracker makes it itself), so that what one draws into its
-    frame cannot change what the trackers after it see, nor their scores."""
-    from tracker.api import Wrapped, private_frame
-
-    return obs if not is_user(name) or isinstance(t, Wrapped) else private_frame(obs)
-
-
-def _checked(name: str, call):
-    """``call`` with its answer checked (:func:`tracker.api.check_result`): a bad answer is a
-    ``ProtocolError`` naming the tracker where it is given."""
-    from tracker.api import check_result
-
-    return lambda *args: check_result(name, call(*args))
-
-
 def _guard(made: dict, failed: dict, name: str, frame: int, call, *args):
-    """``call(*args)``, or None with ``name`` moved from ``made`` to ``failed`` if a user's tracker
-    raises (a built-in tracker's exception is a bug and propagates)."""
+    """``call(*args)``, its answer checked (:func:`tracker.api.check_result`), or None with
+    ``name`` moved from ``made`` to ``failed`` if a user's tracker raises or answers out of
+    protocol (a built-in tracker's exception is a bug and propagates)."""
     try:
-        return call(*args)
+        return check_result(name, call(*args))
     except Exception as exc:
         if not is_user(name):
             raise

@@ -68,21 +68,27 @@ def _failed_lines(err: str) -> list[str]:
     return [x for x in err.splitlines() if "failed on" in x]
 
 
+def _beside_camshift(suite: Path, out: Path, how: str, *options: str):
+    """``handtrack bench`` of camshift and Dies(how) on ``suite``: the one line saying how Dies
+    failed, camshift's runs (as _strip keeps them) and Dies's, once the bench ended well."""
+    p = _handtrack("bench", "--suite", str(suite), "--trackers", f"camshift,{DIES}", "--params",
+                   _dies(how), *options, "--out", str(out))
+    assert p.returncode == 0, p.stderr
+    assert "Traceback" not in p.stderr
+    (line,) = _failed_lines(p.stderr)
+    runs = json.loads((out / "results.json").read_text())["runs"]
+    return (line, _strip([r for r in runs if r["tracker"] == "camshift"]),
+            [r for r in runs if r["tracker"] == DIES])
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("jobs", ["1", "2"])
 @pytest.mark.parametrize("how", HOW)
 def test_a_tracker_that_ends_its_worker_is_one_failed_run(short_suite, tmp_path, how, jobs):
     suite, alone = short_suite
-    out = tmp_path / "out"
-    p = _handtrack("bench", "--suite", str(suite), "--trackers", f"camshift,{DIES}", "--params",
-                   _dies(how), "--jobs", jobs, "--out", str(out))
-    assert p.returncode == 0, p.stderr
-    (line,) = _failed_lines(p.stderr)
+    line, camshift, dead = _beside_camshift(suite, tmp_path / "out", how, "--jobs", jobs)
     assert f"tracker {DIES}: {SAID[how]}" in line and "at frame 3" in line
-    assert "Traceback" not in p.stderr
-    runs = json.loads((out / "results.json").read_text())["runs"]
-    assert _strip([r for r in runs if r["tracker"] == "camshift"]) == alone
-    dead = [r for r in runs if r["tracker"] == DIES]
+    assert camshift == alone
     assert len(dead) == 2 and all(r["failed"] and r["tracked_frames"] == 0 for r in dead)
 
 
@@ -90,14 +96,10 @@ def test_a_tracker_that_ends_its_worker_is_one_failed_run(short_suite, tmp_path,
 def test_a_ray_worker_that_dies_fails_the_runs_of_its_user_trackers(short_suite, tmp_path):
     pytest.importorskip("ray")
     suite, alone = short_suite
-    out = tmp_path / "out"
-    p = _handtrack("bench", "--suite", str(suite), "--trackers", f"camshift,{DIES}", "--params",
-                   _dies("segfault"), "--executor", "ray", "--jobs", "2", "--out", str(out))
-    assert p.returncode == 0, p.stderr
-    (line,) = _failed_lines(p.stderr)
+    line, camshift, _ = _beside_camshift(suite, tmp_path / "out", "segfault", "--executor",
+                                         "ray", "--jobs", "2")
     assert f"tracker {DIES}: the Ray worker died" in line
-    runs = json.loads((out / "results.json").read_text())["runs"]
-    assert _strip([r for r in runs if r["tracker"] == "camshift"]) == alone
+    assert camshift == alone
 
 
 @pytest.mark.slow
@@ -119,14 +121,10 @@ def test_sweep_and_stress_survive_a_segfault(short_suite, tmp_path):
 @pytest.mark.slow
 def test_a_call_that_never_returns_is_stopped_at_the_time_limit(short_suite, tmp_path):
     suite, alone = short_suite
-    out = tmp_path / "out"
-    p = _handtrack("bench", "--suite", str(suite), "--trackers", f"camshift,{DIES}", "--params",
-                   _dies("hang"), "--jobs", "1", "--time-limit", "2", "--out", str(out))
-    assert p.returncode == 0, p.stderr
-    (line,) = _failed_lines(p.stderr)
+    line, camshift, _ = _beside_camshift(suite, tmp_path / "out", "hang", "--jobs", "1",
+                                         "--time-limit", "2")
     assert f"tracker {DIES}: exceeded the time limit of 2 s at frame 3" in line
-    runs = json.loads((out / "results.json").read_text())["runs"]
-    assert _strip([r for r in runs if r["tracker"] == "camshift"]) == alone
+    assert camshift == alone
 
 
 @pytest.mark.slow
