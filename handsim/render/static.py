@@ -32,7 +32,8 @@ class StaticLayers:
         self.height, self.width = scene.camera.height, scene.camera.width
         light = scene.light_direction()
         self.base, self.base_label = self._static_layers(rng)
-        self.head = person.draw_head(sc.person, tone, scene.layout.body_scale, light, rng)
+        self.head = (person.draw_head(sc.person, tone, scene.layout.body_scale, light, rng)
+                     if sc.scene.face else None)
         self.head_at = tuple(int(round(v)) for v in scene.layout.face_px)
         self._head_cache: dict[tuple[int, int], tuple] = {}
 
@@ -47,9 +48,10 @@ class StaticLayers:
             self._second_person(rgb, label, rng)
         if sc.scene.skin_object != "none":
             self._skin_object(rgb, label, sc.scene.skin_object, rng)
-        person.draw_torso(rgb, label, sc.person, self.tone, lay.face_px, lay.body_scale,
-                          "short" if sc.sleeve_fraction < 0.5 else "long",
-                          self.scene.light_direction(), rng)
+        if sc.scene.face:
+            person.draw_torso(rgb, label, sc.person, self.tone, lay.face_px, lay.body_scale,
+                              "short" if sc.sleeve_fraction < 0.5 else "long",
+                              self.scene.light_direction(), rng)
         return rgb, label
 
     def _second_person(self, rgb, label, rng) -> None:
@@ -89,6 +91,9 @@ class StaticLayers:
 
     def head_roi(self, offset: tuple[int, int]):
         """Base with the head at ``offset``, for the head's box: (slice, rgb, label), cached."""
+        if self.head is None:  # no user drawn (scene.face = false)
+            sl = np.s_[0:0, 0:0]
+            return sl, self.base[sl], self.base_label[sl]
         if offset not in self._head_cache:
             hh, hw = self.head.label.shape
             x0 = self.head_at[0] + offset[0] - self.head.origin[0]

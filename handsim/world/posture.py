@@ -52,3 +52,21 @@ POSTURES: dict[str, Posture] = {
                      (38, 22, 15)),
     "thumb_up": Posture((0, 0, 1, 3), (_CURLED,) * 4, (28, -5, -8)),
 }
+
+
+#: A curl mixes these postures' joints: open (0) to fist (1) for the fingers, open to the
+#: point's thumb, tucked across the palm, for the thumb (:func:`curl_vector`).
+CURL_ENDS = ("open", "fist", "point")
+
+
+def curl_vector(curl) -> np.ndarray:
+    """Joint targets (19,) [rad] for five curls (thumb, index, middle, ring, little; 0 as the
+    open hand, 1 curled): each finger's joints and abduction mixed between the open hand and the
+    fist, the thumb's between the open hand and tucked across the palm (how a replay's fitted
+    curls drive the rig)."""
+    c = np.clip(np.asarray(curl, np.float64), 0.0, 1.0)
+    op, fi, tucked = (POSTURES[name] for name in CURL_ENDS)
+    abduction = np.add(op.abduction, c[1:] * np.subtract(fi.abduction, op.abduction))
+    flexion = np.add(op.flexion, c[1:, None] * np.subtract(fi.flexion, op.flexion))
+    thumb = np.add(op.thumb, c[0] * np.subtract(tucked.thumb, op.thumb))
+    return np.radians(np.concatenate([abduction, flexion.ravel(), thumb]))

@@ -36,6 +36,8 @@ SPEED_SPREAD = 0.1
 
 POSTURES = ("open", "spread", "relaxed", "fist", "point", "pinch", "thumb_up")
 MOTIONS = ("across_face", "around_face", "free")
+#: A path given frame by frame (``motion.path``): a twin of a real clip, never drawn at random.
+REPLAY = "replay"
 SUITES = ("quick", "table1", "extra")
 #: The largest seed (numpy's legacy seed range, which every seed here keeps to).
 MAX_SEED = 2**31 - 1
@@ -75,7 +77,7 @@ class Person:
 class Motion:
     """How the hand moves: path shape, speed band, posture changes."""
 
-    kind: str = field(default="across_face", metadata=one_of(*MOTIONS))
+    kind: str = field(default="across_face", metadata=one_of(*MOTIONS, REPLAY))
     speed: str = field(default="slow", metadata=one_of(*SPEED_BANDS_MPS))
     posture_change: bool = False
     posture: str = field(default="open", metadata=one_of(*POSTURES))  # held / first posture
@@ -88,9 +90,28 @@ class Motion:
     #: How far the path goes over the face: 0 never, 1 the kind's own (across_face: straight
     #: through to the other side). See :func:`handsim.world.trajectory.waypoints`.
     face_crossing: float | None = field(default=None, metadata=bounded(0.0, 1.0))
+    #: ``kind = "replay"``: the wrist [x, y] in the image [px, 640x480] at every frame; the arm
+    #: follows it. Optional with it: the palm's direction (wrist to middle knuckle) [deg,
+    #: counter-clockwise from the image's +x; 90 up] and each finger's curl (thumb, index,
+    #: middle, ring, little; 0 straight, 1 curled into a fist) at every frame.
+    path: tuple[tuple[float, float], ...] | None = field(default=None,
+                                                         metadata=bounded(-10**4, 10**4))
+    roll_deg: tuple[float, ...] | None = field(default=None, metadata=bounded(-720, 720))
+    curl: tuple[tuple[float, float, float, float, float], ...] | None = field(
+        default=None, metadata=bounded(0.0, 1.0))
 
     def __post_init__(self) -> None:
         check_fields(self)
+        if (self.kind == REPLAY) != (self.path is not None):
+            raise ScenarioError("'motion.path' (the wrist at every frame) goes with "
+                                "motion.kind = \"replay\", and only with it")
+        n = None if self.path is None else len(self.path)
+        for key in ("roll_deg", "curl"):
+            given = getattr(self, key)
+            if given is not None and len(given) != n:
+                raise ScenarioError(f"'motion.{key}' needs one entry per entry of motion.path "
+                                    f"({n}), got {len(given)}" if n else
+                                    f"'motion.{key}' goes with motion.kind = \"replay\"")
 
     @property
     def speed_class(self) -> str:
@@ -125,6 +146,10 @@ class Scenario:
 
     def __post_init__(self) -> None:
         check_fields(self)
+        path = self.motion.path
+        if path is not None and len(path) < self.frames:
+            raise ScenarioError(f"{self.name}: 'motion.path' has {len(path)} points, fewer than "
+                                f"the {self.frames} frames")
         bg = self.scene.background
         if bg != "office" and not bg.startswith("photo:"):
             raise ScenarioError(

@@ -7,21 +7,22 @@ the one :class:`~handsim.world.camera.Camera`.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from handsim.world import trajectory
+from handsim.world import replay, trajectory
 from handsim.world.body import RIGHT_ARM_PIVOT_M, RIGHT_SHOULDER_M
 from handsim.world.camera import Camera
 from handsim.world.exposure import auto_exposure, white_balance
 from handsim.world.hand_dimensions import FOREARM, UPPER_ARM
 from handsim.world.lighting import LightingTimeline
 from handsim.world.plate_track import HAND_PER_FACE_BOX, PlateTrack, plate_index, seated_shoulder
-from handsim.world.posture import POSTURES
+from handsim.world.posture import POSTURES, curl_vector
 from handsim.world.rig import HandPose, Rig
-from handsim.world.scenario import Scenario
+from handsim.world.scenario import REPLAY, Scenario
 
 #: Physics sub-steps per frame (240 Hz at 30 fps keeps the finger springs stable).
 SUBSTEPS = 8
@@ -30,6 +31,10 @@ HAND_CENTRE_FROM_WRIST = 0.45
 #: Where the user's face sits in the image at rest: fraction of width (jittered) and height.
 FACE_X_FRACTION, FACE_X_JITTER_PX = 0.52, 30.0
 FACE_Y_FRACTION, FACE_Y_JITTER_PX = 0.30, 12.0
+#: The face finder's box (:mod:`handsim.io.face_finder`) on a drawn head: its height over the
+#: drawn face's height, and its centre's drop below the face centre in face heights (median of
+#: 20 drawn heads, 7 scenarios x 3 seeds: 0.82 +/- 0.06 and 0.05 +/- 0.03).
+FINDER_BOX_PER_FACE, FINDER_BOX_DROP = 0.82, 0.05
 #: The wrist target stays inside this fraction of the arm's reach.
 REACH_FRACTION = 0.97
 MIN_REACH_FACTOR = 1.15  # and at least this much beyond the folded arm's |forearm - upper arm|
@@ -54,20 +59,30 @@ def make_layout(scenario: Scenario, camera: Camera, rng: np.random.Generator,
     """Where the face sits and how big things are: drawn at rest with some jitter, or, over a
     plate, where the plate's face is, with the depths that make the hand as long as the face's
     box is high (:data:`~handsim.world.plate_track.HAND_PER_FACE_BOX`)."""
-    d_body = scenario.scene.distance_m
-    d_hand = d_body - scenario.scene.hand_forward_m
+    sc = scenario.scene
+    d_body = sc.distance_m
+    d_hand = d_body - sc.hand_forward_m
     face = (camera.width * FACE_X_FRACTION + rng.uniform(-1, 1) * FACE_X_JITTER_PX,
             camera.height * FACE_Y_FRACTION + rng.uniform(-1, 1) * FACE_Y_JITTER_PX)
+    hand_px = sc.hand_length_px
     if plate is not None:
-        hand_px = HAND_PER_FACE_BOX * plate.face_height_px
-        d_hand = camera.focal_px * scenario.person.hand_length_m / hand_px
-        d_body = d_hand + scenario.scene.hand_forward_m
+        hand_px = hand_px or HAND_PER_FACE_BOX * plate.face_height_px
         face = tuple(np.median(plate.centres(scenario.frames, scenario.camera.fps), axis=0))
+    elif sc.face_box is not None:  # the drawn head where a finder would find this box
+        x, y, w, h = sc.face_box
+        face_h = h / FINDER_BOX_PER_FACE
+        face = (x + w / 2, y + h / 2 - FINDER_BOX_DROP * face_h)
+        d_body = camera.focal_px * scenario.person.face_height_m / face_h
+        d_hand = d_body - sc.hand_forward_m
+    if hand_px is not None:
+        d_hand = camera.focal_px * scenario.person.hand_length_m / hand_px
+        if plate is not None or sc.face_box is None:
+            d_body = d_hand + sc.hand_forward_m
     s_body = camera.scale(d_body)
     shoulder_px = np.array(face) + np.array(RIGHT_SHOULDER_M) * s_body
     pivot_px = np.array(face) + np.array(RIGHT_ARM_PIVOT_M) * s_body
-    if plate is not None:
-        shoulder_px, pivot_px = _plate_arm(scenario.scene.shoulder, face, s_body, camera.height)
+    if plate is not None or sc.shoulder is not None:
+        shoulder_px, pivot_px = _plate_arm(sc.shoulder, face, s_body, camera.height)
     return Layout(face, d_body, d_hand, s_body, camera.scale(d_hand),
                   camera.unproject(np.array(face), d_hand),
                   camera.unproject(shoulder_px, d_hand), camera.unproject(pivot_px, d_hand))
@@ -96,14 +111,23 @@ class Scene:
         n = (scenario.frames + 1) * SUBSTEPS
         dt = 1.0 / (self.fps * SUBSTEPS)
         L = scenario.person.hand_length_m
-        centre = self._face_path(n) + trajectory.hand_path(scenario.motion, n, dt, rng)
-        self.roll = trajectory.hand_roll(n, dt, rng)
-        offset = HAND_CENTRE_FROM_WRIST * L * np.stack([np.cos(self.roll), np.sin(self.roll)], 1)
-        self.wrist_targets = _within_reach(centre - offset, self.layout.pivot_hand_m,
-                                           MIN_REACH_FACTOR * abs(FOREARM - UPPER_ARM) * L,
-                                           REACH_FRACTION * (UPPER_ARM + FOREARM) * L)
-        self.postures = trajectory.posture_schedule(scenario.motion, scenario.frames, self.fps,
-                                                    rng)
+        motion = scenario.motion
+        near = MIN_REACH_FACTOR * abs(FOREARM - UPPER_ARM) * L
+        far = REACH_FRACTION * (UPPER_ARM + FOREARM) * L
+        if motion.kind == REPLAY:
+            wrist, self.roll = replay.wrist_and_roll(motion, n, SUBSTEPS, dt, rng)
+            wrist = self.camera.unproject(wrist, self.layout.hand_depth_m)
+            if scenario.scene.shoulder is None:  # seat the arm where it reaches the path
+                self.layout = _moved_arm(self.layout, replay.reaching_pivot(
+                    wrist, self.layout.pivot_hand_m, near, far))
+        else:
+            centre = self._face_path(n) + trajectory.hand_path(motion, n, dt, rng)
+            self.roll = trajectory.hand_roll(n, dt, rng)
+            wrist = centre - HAND_CENTRE_FROM_WRIST * L * np.stack([np.cos(self.roll),
+                                                                    np.sin(self.roll)], 1)
+        self.wrist_targets = _within_reach(wrist, self.layout.pivot_hand_m, near, far)
+        self.postures = (replay.posture_names(motion.curl) if motion.curl is not None else
+                         trajectory.posture_schedule(motion, scenario.frames, self.fps, rng))
         self.sway = trajectory.head_sway(scenario.frames, self.fps, rng)
         self.lighting = LightingTimeline(scenario.lighting, scenario.frames, self.fps, rng)
         self.exposure, self.analog_gain, brightness = auto_exposure(
@@ -112,7 +136,7 @@ class Scene:
                                                             self.fps, scenario.camera)
         self.rig = Rig(L, self.layout.pivot_hand_m, self.wrist_targets[0], float(self.roll[0]),
                        self.fps, SUBSTEPS)
-        self.rig.set_posture_now(POSTURES[self.postures[0][1]].vector())
+        self.rig.set_posture_now(self._posture_targets(0))
         self.frame = 0
         self.posture = self.postures[0][1]
         self._next_posture = 1
@@ -125,7 +149,10 @@ class Scene:
     def advance(self) -> None:
         """Move the world on by one frame."""
         self.frame += 1
-        if (self._next_posture < len(self.postures)
+        if self.scenario.motion.curl is not None:
+            self.posture = self.postures[self.frame][1]
+            self.rig.set_posture(self._posture_targets(self.frame))
+        elif (self._next_posture < len(self.postures)
                 and self.postures[self._next_posture][0] <= self.frame):
             self.posture = self.postures[self._next_posture][1]
             self.rig.set_posture(POSTURES[self.posture].vector())
@@ -133,6 +160,13 @@ class Scene:
         sl = slice(self.frame * SUBSTEPS, (self.frame + 1) * SUBSTEPS)
         self.rig.step(self.wrist_targets[sl], self.roll[sl])
         self.pose = self.rig.pose()
+
+    def _posture_targets(self, frame: int) -> np.ndarray:
+        """The rig's joint targets at ``frame``: a replay's fitted curls, or the posture's."""
+        curl = self.scenario.motion.curl
+        if curl is not None:
+            return curl_vector(curl[min(frame, len(curl) - 1)])
+        return POSTURES[self.postures[0][1]].vector()
 
     def _face_path(self, n: int) -> np.ndarray:
         """The face centre in the hand plane [m] at each of ``n`` sub-steps: at rest, or where
@@ -173,6 +207,12 @@ class Scene:
         az = math.radians(self.scenario.lighting.azimuth_deg if self.plate is None
                           else self.plate.light_deg)
         return np.array([math.cos(az), -math.sin(az)])
+
+
+def _moved_arm(layout: Layout, pivot: np.ndarray) -> Layout:
+    """``layout`` with the arm's pivot at ``pivot`` [m] and its shoulder moved with it."""
+    return dataclasses.replace(layout, pivot_hand_m=pivot,
+                               shoulder_hand_m=layout.shoulder_hand_m + pivot - layout.pivot_hand_m)
 
 
 def _within_reach(points: np.ndarray, pivot: np.ndarray, near: float, far: float) -> np.ndarray:

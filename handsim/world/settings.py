@@ -51,6 +51,9 @@ class CameraConfig:
     max_gain: float = field(default=8.0, metadata=bounded(1.0, 64.0))
     jpeg_quality: int = field(default=0, metadata=bounded(0, 100))  # 0: no compression
     fps: float = field(default=30.0, metadata=bounded(5, 120))
+    #: Radial lens distortion k1 over the half-diagonal (r' = r (1 + k1 r^2)): negative is a
+    #: wide-angle webcam's barrel; 0 a pinhole.
+    distortion: float = field(default=0.0, metadata=bounded(-0.4, 0.4))
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -62,16 +65,26 @@ class SceneConfig:
 
     background: str = "office"  # "office" or "photo:<scikit-image data name>"
     second_person: bool = False
+    #: The second person's walking speed across the room behind the user [m/s]; 0 stands still.
+    second_person_speed_mps: float = field(default=0.0, metadata=bounded(0.0, 2.0))
     skin_object: str = field(default="none", metadata=one_of("none", "wood", "cardboard"))
     clutter: int = field(default=6, metadata=bounded(0, 20))
     distance_m: float = field(default=0.75, metadata=bounded(0.5, 1.2))  # camera to face
-    hand_forward_m: float = field(default=0.10, metadata=bounded(0.0, 0.35))  # hand before face
+    hand_forward_m: float = field(default=0.10, metadata=bounded(0.0, 0.6))  # hand before face
+    #: The hand's length in the picture [px] (wrist crease to middle fingertip, open), in place
+    #: of the depth ``distance_m - hand_forward_m`` (and, over a plate, of the face-box rule).
+    hand_length_px: float | None = field(default=None, metadata=bounded(20, 2000))
+    #: Whether the user's head and torso are drawn (false: a room with only the arm and hand).
+    face: bool = True
     hand: bool = True  # false: the scene without the arm and hand (a synthetic plate)
     #: A real clip (video or frame folder) in place of everything drawn but the arm and hand;
-    #: see :mod:`handsim.io.plate`. Coordinates below are in the plate fitted to 640x480.
+    #: see :mod:`handsim.io.plate`.
     plate: str | None = None
     plate_frames: tuple[int, int] | None = field(default=None,
                                                  metadata=bounded(0, 10**7, ordered=True))
+    #: Where the face finder's box [x, y, w, h] and the arm's shoulder [x, y] lie [px, in
+    #: 640x480]: over a plate, in place of the faces found; in the drawn room, the user's head
+    #: is drawn there at the size that makes the finder find that box.
     face_box: tuple[float, float, float, float] | None = field(default=None,
                                                                metadata=bounded(0, 10**4))
     shoulder: tuple[float, float] | None = field(default=None, metadata=bounded(-10**4, 10**4))
