@@ -17,6 +17,9 @@ range :func:`sample_scenario` draws from: what a seated webcam user plausibly sh
 | clutter | objects | 0-20 | ``scene.clutter`` (rounded) |
 | skin_tone | 0-1 | 0-1 | ``person.skin_rgb``: light (0) to dark (1) along the skin locus |
 | sleeve_length | share | 0-1 | ``sleeve_length``: 0 short (mid upper arm), 1 long (to the wrist) |
+| hand_forward_m | m | 0-0.6 | ``scene.hand_forward_m``: the hand this far before the face, toward the lens |
+| lens_distortion | k1 | -0.4-0.4 | ``camera.distortion``: radial distortion (negative: wide-angle barrel) |
+| bystander_speed_mps | m/s | 0-2 | ``scene.second_person_speed_mps``: the person behind walks (with ``scene.second_person``) |
 """
 
 from __future__ import annotations
@@ -92,6 +95,10 @@ FACTORS = {f.name: f for f in (
     Factor("clutter", 0.0, 20.0, (0.0, 12.0), _key("scene", "clutter", lambda v: int(round(v)))),
     Factor("skin_tone", 0.0, 1.0, (0.0, 1.0), _skin_tone),
     Factor("sleeve_length", 0.0, 1.0, (0.0, 1.0), _key(None, "sleeve_length")),
+    Factor("hand_forward_m", 0.0, 0.6, (0.05, 0.4), _key("scene", "hand_forward_m")),
+    Factor("lens_distortion", -0.4, 0.4, (-0.15, 0.0), _key("camera", "distortion")),
+    Factor("bystander_speed_mps", 0.0, 2.0, (0.0, 1.2),
+           _key("scene", "second_person_speed_mps")),
 )}
 #: Applied in this order: light_change reads the gain that light sets.
 ORDER = tuple(FACTORS)
