@@ -36,7 +36,7 @@ from handsim.world.scenario import load_scenario
 
 
 def one_process(scenario, steps: int) -> float:
-    env = gym.make("handsim/HandTracking-v0", scenario=scenario)
+    env = gym.make("handsim/HandTracking-v1", scenario=scenario)
     obs, info = env.reset(seed=0)
     action = np.array([320, 240], np.float32)
     start = time.perf_counter()
@@ -51,7 +51,7 @@ def one_process(scenario, steps: int) -> float:
 
 def _worker_env(scenario) -> gym.Env:
     cv2.setNumThreads(1)  # one process per core: OpenCV's own threads would only contend
-    return gym.make("handsim/HandTracking-v0", scenario=scenario)
+    return gym.make("handsim/HandTracking-v1", scenario=scenario)
 
 
 def two_processes(scenario, steps: int) -> float:

@@ -1,7 +1,7 @@
 """handsim: a Gymnasium hand-tracking simulator with exact ground truth.
 
-``import handsim`` registers ``handsim/HandTracking-v0``; ``gymnasium.make(
-"handsim:handsim/HandTracking-v0", scenario="quick/001")`` works in any process.
+``import handsim`` registers ``handsim/HandTracking-v1``; ``gymnasium.make(
+"handsim:handsim/HandTracking-v1", scenario="quick/001")`` works in any process.
 
 Layers, each importing only those before it: ``world`` (what is simulated), ``render`` (how it
 looks, and the truth drawn with it), the entry points ``env`` and ``cli``, and ``eval`` (scoring,
@@ -10,8 +10,8 @@ bench, reports, file formats), which ``cli`` uses. ``errors`` is shared by all.
 
 from __future__ import annotations
 
-ENV_ID = "handsim/HandTracking-v0"
-RANDOM_ENV_ID = "handsim/HandTrackingRandom-v0"  # a fresh scenario drawn at every reset
+ENV_ID = "handsim/HandTracking-v1"
+RANDOM_ENV_ID = "handsim/HandTrackingRandom-v1"  # a fresh scenario drawn at every reset
 
 
 def _register_envs() -> None:

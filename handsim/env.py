@@ -102,7 +102,8 @@ class HandTrackingEnv(gym.Env):
     on with the same frames, info and truth, bit for bit, or is refused in one line.
 
     ## Version History
-    - v0: initial version. `handsim/HandTrackingRandom-v0` is v0 with `scenario="random"`.
+    - v1: replays (twins of real clips), near hands, lens distortion, coloured light, walkers.
+      `handsim/HandTrackingRandom-v1` is v1 with `scenario="random"`. v0: the first version.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}

@@ -102,6 +102,8 @@ FACTORS = {f.name: f for f in (
 )}
 #: Applied in this order: light_change reads the gain that light sets.
 ORDER = tuple(FACTORS)
+#: Factors that shape the path, which a replayed motion (``motion.kind = "replay"``) gives.
+PATH_FACTORS = ("speed_mps", "face_crossing")
 
 
 def check(name: str, value: Any, where: str) -> float:
@@ -121,6 +123,12 @@ def apply_factors(data: dict, factors: Mapping[str, Any], where: str) -> dict:
     if not isinstance(factors, Mapping):
         raise ScenarioError(f"{where}: 'factors' must be a table of factor = number")
     values = {k: check(k, v, where) for k, v in factors.items()}
+    motion = data.get("motion")
+    replayed = isinstance(motion, dict) and motion.get("kind") == "replay"
+    for name in PATH_FACTORS:
+        if replayed and name in values:
+            raise ScenarioError(f"{where}: factor '{name}' cannot apply to a replayed motion "
+                                "(its path is given frame by frame); vary another factor")
     for name in ORDER:
         if name in values:
             try:

@@ -37,7 +37,7 @@ def test_check_env_passes_on_every_registered_id(env_id):
 def test_registration_is_idempotent_and_module_prefixed_make_works():
     handsim._register_envs()
     handsim._register_envs()
-    env = gym.make("handsim:handsim/HandTracking-v0", scenario="quick/000")
+    env = gym.make("handsim:handsim/HandTracking-v1", scenario="quick/000")
     obs, info = env.reset(seed=0)
     assert obs.shape == (480, 640, 3) and obs.dtype == np.uint8
     assert info["scenario"] == "quick/000" and info["type"] == "000"
@@ -75,7 +75,7 @@ def test_different_seeds_give_different_clips(short):
 
 CHILD = """
 import hashlib, numpy as np, gymnasium as gym
-env = gym.make("handsim:handsim/HandTracking-v0", scenario="quick/011")
+env = gym.make("handsim:handsim/HandTracking-v1", scenario="quick/011")
 obs, info = env.reset(seed=5)
 h = hashlib.sha256(obs.tobytes())
 for _ in range(20):
@@ -86,7 +86,7 @@ print(h.hexdigest())
 
 @pytest.mark.slow
 def test_frames_are_identical_in_another_process():
-    env = gym.make("handsim:handsim/HandTracking-v0", scenario="quick/011")
+    env = gym.make("handsim:handsim/HandTracking-v1", scenario="quick/011")
     obs, _ = env.reset(seed=5)
     h = hashlib.sha256(obs.tobytes())
     for _ in range(20):
@@ -98,7 +98,7 @@ def test_frames_are_identical_in_another_process():
 
 
 def test_async_vector_env_steps():
-    envs = gym.make_vec("handsim:handsim/HandTracking-v0", num_envs=2,
+    envs = gym.make_vec("handsim:handsim/HandTracking-v1", num_envs=2,
                         vectorization_mode="async", scenario="quick/000")
     try:
         obs, info = envs.reset(seed=3)

@@ -94,7 +94,7 @@ def test_a_pickled_env_goes_on_identically_in_another_process(env_at, tmp_path):
 
 
 def test_copying_gymnasium_make_wrappers_copies_the_env_faithfully():
-    env = gym.make("handsim/HandTracking-v0", scenario="quick/001", render_mode="rgb_array")
+    env = gym.make("handsim/HandTracking-v1", scenario="quick/001", render_mode="rgb_array")
     info = _at(env, seed=4)
     twin, thawed = copy.deepcopy(env), pickle.loads(pickle.dumps(env))
     assert twin.unwrapped is not env.unwrapped and thawed.unwrapped is not env.unwrapped

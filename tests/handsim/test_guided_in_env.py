@@ -14,7 +14,7 @@ def test_a_hand_half_out_of_the_top_edge_is_held_above_its_bare_forearm():
     # table1/101-4, seed 1104: the hand goes up past the frame's top edge, 70 % out of view at
     # frame 46. A re-centring step over the whole window would pull the output onto the wrist
     # below it (off the hand at frames 46 and 47); taken against the edge, it stays on the hand.
-    env = gym.make("handsim/HandTracking-v0", scenario=load_scenario("table1/101-4"))
+    env = gym.make("handsim/HandTracking-v1", scenario=load_scenario("table1/101-4"))
     obs, info = env.reset(seed=1104)
     t = tracker.make(tracker.DEFAULT)
     t.init(obs, tuple(info["hand_bbox"]))
