@@ -27,9 +27,14 @@ NOTICES = (3, 4)
 NOTE_PAPERS = [(236, 234, 226), (240, 226, 120), (250, 200, 120), (170, 220, 240)]
 
 
-def office(height: int, width: int, clutter: int, rng: np.random.Generator) -> np.ndarray:
-    """(h, w, 3) uint8 RGB office behind a seated user."""
+def office(height: int, width: int, clutter: int, rng: np.random.Generator,
+           wall_rgb=None, furnished: bool = True) -> np.ndarray:
+    """(h, w, 3) uint8 RGB office behind a seated user: a lit wall of ``wall_rgb`` (None: one
+    of WALLS), with a door, shelves, a picture, a desk and notices unless not ``furnished`` (a
+    plain wall or backdrop)."""
     wall = np.asarray(WALLS[rng.integers(len(WALLS))], np.float32)
+    if wall_rgb is not None:
+        wall = np.asarray(wall_rgb, np.float32)
     yy, xx = np.mgrid[0:height, 0:width].astype(np.float32)
     # A ceiling light above and to one side: brighter there, falling off with distance.
     lx = rng.uniform(0.2, 0.8) * width
@@ -37,6 +42,8 @@ def office(height: int, width: int, clutter: int, rng: np.random.Generator) -> n
     img = (wall[None, None, :] * fall[..., None]).clip(0, 255)
     img *= (textures.fabric(height, width, rng, folds=0.015, weave=WALL_WEAVE)[..., None] / 128.0)
     img = img.clip(0, 255).astype(np.uint8)
+    if not furnished:
+        return cv2.GaussianBlur(img, (0, 0), DEFOCUS_SIGMA)
     side = rng.integers(2)  # door on the left or the right
     _door(img, width, height, side, rng)
     _shelf(img, width, height, 1 - side, clutter, rng)

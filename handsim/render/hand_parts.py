@@ -11,6 +11,7 @@ never shows through the finger that covers it.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import cv2
@@ -66,7 +67,8 @@ KEYPOINT_PARTS = (
 class Canvases:
     """The layer's canvases: premultiplied colour with coverage (RGBA), detail and raised over
     the visible box at ``corigin``, label and parts over the unclipped box at ``origin`` (frame
-    coordinates, px). Colours are (r, g, b, 255): one fill draws colour and coverage."""
+    coordinates, px). Colours are (r, g, b, 255): one fill draws colour and coverage. ``warp``
+    takes (N, 2) pinhole pixels to where the lens shows them (None: a pinhole)."""
 
     rgba: np.ndarray
     detail: np.ndarray
@@ -76,11 +78,16 @@ class Canvases:
     corigin: np.ndarray
     origin: np.ndarray
     dorigin: np.ndarray  # where the detail and raised canvases (the hand's box) start
+    warp: Callable[[np.ndarray], np.ndarray] | None = None
 
     def __post_init__(self) -> None:
         # The canvases' origins are whole pixels: fix(p - o) == fix(p) - fix(o), exactly.
         self._at = [fix(o) for o in (self.corigin, self.origin, self.dorigin)]
         self._raised = False  # nothing raised yet: filling it with 0 would change nothing
+
+    def view(self, points: np.ndarray) -> np.ndarray:
+        """Pinhole pixels [frame] where the picture shows them."""
+        return points if self.warp is None else self.warp(points)
 
     def local(self, fixed: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Fixed-point points [frame] on the colour, label and detail canvases."""
@@ -148,7 +155,7 @@ def draw_hand(cv: Canvases, pose: HandPose, px: dict, colours: dict, hand_px: fl
         "webs": shape.finger_webs(fingers),  # (3, 4, 2)
         "thumb_web": shape.thumb_web(thumb, px["palm"][INDEX_CORNER]),
     }
-    flat = cv.local(fix(np.concatenate([a.reshape(-1, 2) for a in shapes.values()])))
+    flat = cv.local(fix(cv.view(np.concatenate([a.reshape(-1, 2) for a in shapes.values()]))))
     geo, at = {}, 0
     for name, a in shapes.items():
         n = a.size // 2
@@ -165,7 +172,7 @@ def draw_hand(cv: Canvases, pose: HandPose, px: dict, colours: dict, hand_px: fl
                 else c["palm"]
             cv.fill_local(tuple(k[f, p] for k in ph), colour, finger_part(f, p))
             if p == 2 and flexion[f][2] > NAIL_FLEXION:
-                _nail(cv.rgba, joints[2] + 0.6 * (joints[3] - joints[2]) - cv.corigin,
+                _nail(cv.rgba, cv.view(joints[2] + 0.6 * (joints[3] - joints[2])) - cv.corigin,
                       0.3 * widths[f], c["nail"])
         cv.rim([ph[2][f, p] for p in range(3) if flexion[f][p] > OVER_FLEXION], rim)
         cv.crease(list(cr[f]), thin)
@@ -179,7 +186,7 @@ def draw_hand(cv: Canvases, pose: HandPose, px: dict, colours: dict, hand_px: fl
                       thumb_part(p))
     cv.rim([ph[2][4, p] for p in (1, 2)], rim)
     cv.crease(list(cr[4]), thin)
-    _thumb_nail(cv.rgba, thumb - cv.corigin, thumb_w, c["nail"])
+    _thumb_nail(cv, thumb, thumb_w, c["nail"])
     cv.finish(box)
 
 
@@ -221,7 +228,7 @@ def _folded_nail(cv: Canvases, joints: np.ndarray, width: float, colour, rim: in
     if norm < 1e-6:
         return
     u = down / norm
-    centre = joints[2] - 0.12 * width * u
+    centre = cv.view(joints[2] - 0.12 * width * u)
     angle = math.degrees(math.atan2(u[1], u[0]))
     # Semi-axes along and across the finger: a nail is 0.6 of its tip wide.
     axes = (fix_length(0.2 * width), fix_length(0.27 * width))
@@ -231,12 +238,13 @@ def _folded_nail(cv: Canvases, joints: np.ndarray, width: float, colour, rim: in
                 max(1, rim), cv2.LINE_AA, SHIFT)
 
 
-def _thumb_nail(rgb: np.ndarray, thumb: np.ndarray, width: float, colour) -> None:
-    """The thumb's nail, seen from the side on its distal phalanx."""
+def _thumb_nail(cv: Canvases, thumb: np.ndarray, width: float, colour) -> None:
+    """The thumb's nail, seen from the side on its distal phalanx (``thumb`` [px, frame])."""
+    thumb = cv.view(thumb) - cv.corigin
     tip_dir = thumb[3] - thumb[2]
     norm = max(float(np.hypot(*tip_dir)), 1e-6)
     side = np.array([tip_dir[1], -tip_dir[0]]) / norm
     centre = thumb[2] + 0.62 * tip_dir + side * 0.22 * width
     axes = (fix_length(0.2 * width), fix_length(0.33 * norm))
     angle = math.degrees(math.atan2(tip_dir[1], tip_dir[0])) - 90
-    cv2.ellipse(rgb, tuple(fix(centre)), axes, angle, 0, 360, colour, -1, cv2.LINE_AA, SHIFT)
+    cv2.ellipse(cv.rgba, tuple(fix(centre)), axes, angle, 0, 360, colour, -1, cv2.LINE_AA, SHIFT)

@@ -23,6 +23,7 @@ from handsim.io.plate import Plate
 from handsim.render import sensor, skin
 from handsim.render.arm import ArmLayer, LayerTruth
 from handsim.render.labels import FACE_SKIN
+from handsim.render.lens import Lens
 from handsim.render.static import StaticLayers
 from handsim.world.scene import Scene
 
@@ -64,8 +65,12 @@ class Renderer:
         own = plate is not None and sc.scene.plate_skin  # the plate's person's own arm
         if own and plate.skin_rgb is not None:
             tone = plate.skin_rgb
+        k1 = sc.camera.distortion  # a plate is the real lens's picture already: only the arm's
+        self.lens = Lens(k1, self.width, self.height) if k1 else None
         self.static = StaticLayers(scene, tone, rng) if plate is None else None
-        self.arm = ArmLayer(scene, tone, rng, plate.shirt_rgb if own else None)
+        if self.lens is not None and self.static is not None:
+            self.lens.still(self.static)
+        self.arm = ArmLayer(scene, tone, rng, plate.shirt_rgb if own else None, self.lens)
         measured = None if plate is None else plate.noise_sigma  # the plate's own, if read
         sigma = sc.camera.noise_sigma if measured is None else measured
         self.noise = sensor.NoiseTile(sigma, self.height, self.width, rng)
@@ -82,9 +87,7 @@ class Renderer:
             return self._over_plate(rng, blur_px, live)
         sc = self.scene
         offset = sc.head_offset_px()
-        sl, head_rgb, _ = self.static.head_roi(offset)
-        frame = self.static.base.copy()
-        frame[sl] = head_rgb
+        frame = self.static.frame(offset)
         truth = self._arm(frame, blur_px, offset)
         cv2.transform(frame, np.diag(sc.picture_gains()).astype(np.float32), dst=frame)
         # Shot noise at a given output level grows as the square root of the gain behind it.
@@ -111,6 +114,8 @@ class Renderer:
         if sc.scenario.scene.hand:
             return self.arm.draw(frame, sc.pose, blur_px, offset, gains)
         keypoints = sc.camera.project(sc.pose.keypoints(), sc.layout.hand_depth_m)
+        if self.lens is not None:
+            keypoints = self.lens.points(keypoints)
         empty = np.zeros((1, 1), np.uint8)
         return LayerTruth((0, 0), empty, offset, keypoints, empty)
 

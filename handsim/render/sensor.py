@@ -2,8 +2,9 @@
 
 Fresh Gaussian noise for a 640x480x3 frame costs 10-16 ms here, so the noise is drawn once per
 episode into a tile a little larger than the frame, slightly blurred and mixed across channels as
-a Bayer sensor's demosaicing leaves it, and added each frame at a random offset, scaled by the
-pixel's brightness as shot noise is, with saturating ``cv2`` operations.
+a Bayer sensor's demosaicing leaves it, its colour part cut as a webcam's chroma denoising cuts
+it, and added each frame at a random offset, scaled by the pixel's brightness as shot noise is,
+with saturating ``cv2`` operations.
 """
 
 from __future__ import annotations
@@ -15,6 +16,14 @@ import numpy as np
 TILE_MARGIN = 64
 #: Demosaicing spreads noise over ~1 px and correlates channels.
 NOISE_BLUR_SIGMA, NOISE_CHANNEL_MIX = 0.6, 0.35
+#: Grey (BT.601 luma, as ``cv2``'s RGB2GRAY) weights of R, G, B.
+GREY_WEIGHTS = (0.299, 0.587, 0.114)
+#: The share of the noise's colour (each channel's departure from the grey's noise) a webcam's
+#: chroma denoising leaves: real webcam clips' temporal noise in still, flat 8x8 blocks reads
+#: 0.16-0.53 times as much in Cr and Cb as in Y (median 0.36, three clips),
+#: demosaiced noise alone 0.76; this leaves 0.36 (at the default sigma the frame's rounding to
+#: whole DN adds colour noise of its own, 0.65).
+CHROMA_KEEP = 0.44
 #: Noise by brightness, matched to the temporal noise ``handtrack fidelity`` reads in real
 #: webcam clips' still, flat 8x8 blocks (docs/tuning.md): its std grows as
 #: sqrt(READ + SHOT * level) [DN] and highlights above KNEE lose it as they near clipping and
@@ -43,7 +52,9 @@ class NoiseTile:
         noise = rng.normal(0, 1, shape).astype(np.float32)
         noise = cv2.GaussianBlur(noise, (0, 0), NOISE_BLUR_SIGMA)
         noise += NOISE_CHANNEL_MIX * noise.mean(axis=2, keepdims=True)
-        noise *= TILE_ONE / max(float(noise.std()), 1e-9)
+        grey = (noise @ np.asarray(GREY_WEIGHTS, np.float32))[..., None]
+        noise = grey + CHROMA_KEEP * (noise - grey)
+        noise *= TILE_ONE / max(float(noise.std()), 1e-9)  # each channel's std: sigma
         self.pos = np.clip(np.round(noise), 0, 255).astype(np.uint8)
         self.neg = np.clip(np.round(-noise), 0, 255).astype(np.uint8)
         self.sigma, self.scale = sigma, 1.0

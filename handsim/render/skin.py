@@ -2,11 +2,15 @@
 
 A person's tone is drawn around their base colour inside the skin locus
 (:mod:`handsim.world.chromaticity`); regions differ as real skin does (palms lighter and pinker than
-the back of the hand, the forearm slightly darker, the face redder at the cheeks).
+the back of the hand, the forearm slightly darker, the face redder at the cheeks). Shading
+lights them in colour: a room's key light on the side facing it, its fill in the shade
+(:func:`shading_rgb`), so skin is more saturated in its shade than where the key falls on it, as
+real hands and faces are under a room's mixed light.
 """
 
 from __future__ import annotations
 
+import cv2
 import numpy as np
 
 from handsim.world.chromaticity import REGION_TINT, SKIN_LOCUS_G, SKIN_LOCUS_R, chromaticity
@@ -29,3 +33,15 @@ def draw_tone(base_rgb: tuple[int, int, int], rng: np.random.Generator) -> np.nd
 def region(tone: np.ndarray, name: str) -> np.ndarray:
     """The tone tinted for a body region (see ``REGION_TINT``), as float RGB."""
     return np.clip(tone * np.asarray(REGION_TINT[name]), 0, 255)
+
+
+def shading_rgb(light8: np.ndarray, key: np.ndarray) -> np.ndarray:
+    """(h, w, 3) uint8 per-channel multiplier (128 = 1) of an (h, w) uint8 grey shading map
+    (128 = 1) under a mixed light: channel c is 1 + (m - 1) ``key[c]`` for shading m, ``key``
+    the key light over the room's (:func:`handsim.world.lighting.key_over_room`; all ones: the
+    grey map in every channel)."""
+    k = np.asarray(key, np.float32)
+    if np.all(k == 1):
+        return cv2.cvtColor(light8, cv2.COLOR_GRAY2RGB)
+    m = np.stack([k, 128.0 * (1.0 - k)], axis=1).astype(np.float32)
+    return cv2.transform(light8[..., None], m)

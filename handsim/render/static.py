@@ -2,7 +2,10 @@
 
 Layers, back to front: background (office or photo), a second person, a skin-coloured object,
 the user's torso; the head is a sprite that sways over them, pasted at its per-frame offset
-(cached per offset: the sway takes few distinct whole-pixel values).
+(cached per offset: the sway takes few distinct whole-pixel values). A walking second person
+(:mod:`~handsim.render.bystander`) is a sprite too, pasted between the room and what stands in
+front of them (object, torso, head): each frame recomposes only the walker's box, from the room
+behind them and the front layers kept as premultiplied colour and coverage.
 """
 
 from __future__ import annotations
@@ -10,13 +13,11 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from handsim.render import background, person, skin, textures
+from handsim.render import background, bystander, person, textures
+from handsim.render.bystander import paste_label
 from handsim.render.labels import CLOTHING, OTHER_SKIN
-from handsim.world.scenario import Person
 from handsim.world.scene import Scene
 
-#: A second person in the background stands this far from the camera [m].
-SECOND_PERSON_DEPTH_M = 2.4
 #: The skin-coloured object: colours (sRGB) and size [m] at the user's depth.
 OBJECTS = {"wood": (196, 146, 98), "cardboard": (190, 150, 105)}
 OBJECT_SIZE_M = (0.16, 0.2)
@@ -31,6 +32,9 @@ class StaticLayers:
         self.tone = tone
         self.height, self.width = scene.camera.height, scene.camera.width
         light = scene.light_direction()
+        self.walker: bystander.Walker | None = None
+        self.back: np.ndarray | None = None  # with a walker: the room behind them
+        self.front: tuple[np.ndarray, np.ndarray] | None = None  # and what stands before them
         self.base, self.base_label = self._static_layers(rng)
         self.head = (person.draw_head(sc.person, tone, scene.layout.body_scale, light, rng)
                      if sc.scene.face else None)
@@ -38,33 +42,39 @@ class StaticLayers:
         self._head_cache: dict[tuple[int, int], tuple] = {}
 
     def _static_layers(self, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
-        sc, lay = self.scene.scenario, self.scene.layout
+        sc = self.scene.scenario
         h, w = self.height, self.width
         bg = sc.scene.background
-        rgb = (background.office(h, w, sc.scene.clutter, rng) if bg == "office"
-               else background.photo(bg.split(":", 1)[1], h, w))
+        rgb = (background.office(h, w, sc.scene.clutter, rng, sc.scene.wall_rgb, bg == "office")
+               if bg in ("office", "plain") else background.photo(bg.split(":", 1)[1], h, w))
         label = np.zeros((h, w), np.uint8)
-        if sc.scene.second_person:
+        if sc.scene.second_person and sc.scene.second_person_speed_mps > 0:
+            self.walker = bystander.Walker(self.scene, rng)
+        elif sc.scene.second_person:
             self._second_person(rgb, label, rng)
+        if self.walker is None:
+            self._front(rgb, label, rng)
+            return rgb, label
+        self.back = rgb
+        self.front = bystander.matte(lambda canvas, r: self._front(canvas, label, r), rgb.shape,
+                                     rng)
+        base = rgb.copy()
+        person.composite(base, *self.front)
+        return base, label
+
+    def _front(self, rgb, label, rng) -> None:
+        """What stands before a second person: the skin-coloured object, the user's torso."""
+        sc, lay = self.scene.scenario, self.scene.layout
         if sc.scene.skin_object != "none":
             self._skin_object(rgb, label, sc.scene.skin_object, rng)
         if sc.scene.face:
             person.draw_torso(rgb, label, sc.person, self.tone, lay.face_px, lay.body_scale,
                               "short" if sc.sleeve_fraction < 0.5 else "long",
                               self.scene.light_direction(), rng)
-        return rgb, label
 
     def _second_person(self, rgb, label, rng) -> None:
-        """A colleague further back, beside the user (the paper's Figure 2)."""
-        cam, lay = self.scene.camera, self.scene.layout
-        other = Person(name="colleague", sex="male", skin_rgb=(188, 138, 112),
-                       hair_rgb=(30, 25, 22), shirt_rgb=tuple(int(v) for v in
-                                                               rng.integers(40, 200, 3)))
-        s = cam.scale(SECOND_PERSON_DEPTH_M)
-        side = 1 if lay.face_px[0] < self.width / 2 else -1
-        face = (lay.face_px[0] + side * rng.uniform(0.3, 0.36) * self.width,
-                lay.face_px[1] + rng.uniform(-10, 20))
-        tone = skin.draw_tone(other.skin_rgb, rng)
+        """A colleague further back, beside the user (the paper's Figure 2), standing."""
+        other, face, tone, s = bystander.colleague(self.scene, rng)
         person.draw_torso(rgb, label, other, tone, face, s, "short", self.scene.light_direction(),
                           rng, skin_value=OTHER_SKIN, arm_value=OTHER_SKIN)
         head = person.draw_head(other, tone, s, self.scene.light_direction(), rng,
@@ -107,15 +117,33 @@ class StaticLayers:
             self._head_cache[offset] = (sl, rgb, lab)
         return self._head_cache[offset]
 
+    def frame(self, head_offset: tuple[int, int]) -> np.ndarray:
+        """The still layers of the scene's current frame, as a new image: the head at
+        ``head_offset``, a walker where their walk puts them, behind the user."""
+        sl, head_rgb, _ = self.head_roi(head_offset)
+        out = self.base.copy()
+        out[sl] = head_rgb
+        box = None if self.walker is None else self.walker.box(self.scene.frame)
+        if box is not None:
+            x0, y0, x1, y1 = box
+            tile = self.back[y0:y1, x0:x1].copy()
+            self.walker.draw(tile, (x0, y0), self.scene.frame, self.scene.camera_state()[0])
+            person.composite(tile, self.front[0][y0:y1, x0:x1], self.front[1][y0:y1, x0:x1])
+            if self.head is not None:
+                person.paste_sprite(tile, None, self.head, (self.head_at[0] + head_offset[0] - x0,
+                                                            self.head_at[1] + head_offset[1] - y0))
+            out[y0:y1, x0:x1] = tile
+        return out
+
     def labels(self, head_offset: tuple[int, int], x0: int, y0: int, x1: int,
-                        y1: int) -> np.ndarray:
-        """Labels of the static layers in the box [x0, x1) x [y0, y1), head at its offset."""
-        sl, _, head_label = self.head_roi(head_offset)
+               y1: int) -> np.ndarray:
+        """Labels of the still layers in the box [x0, x1) x [y0, y1) of the scene's current
+        frame, head at its offset."""
         out = self.base_label[y0:y1, x0:x1].copy()
-        hy0, hx0 = sl[0].start, sl[1].start
-        ix0, iy0 = max(x0, hx0), max(y0, hy0)
-        ix1, iy1 = min(x1, hx0 + head_label.shape[1]), min(y1, hy0 + head_label.shape[0])
-        if ix1 > ix0 and iy1 > iy0:
-            out[iy0 - y0:iy1 - y0, ix0 - x0:ix1 - x0] = head_label[iy0 - hy0:iy1 - hy0,
-                                                                   ix0 - hx0:ix1 - hx0]
+        if self.walker is not None:
+            self.walker.label_into(out, (x0, y0), self.scene.frame)
+        if self.head is not None:
+            paste_label(out, (x0, y0), self.head.label,
+                        (self.head_at[0] + head_offset[0] - self.head.origin[0],
+                         self.head_at[1] + head_offset[1] - self.head.origin[1]))
         return out

@@ -12,14 +12,17 @@ range :func:`sample_scenario` draws from: what a seated webcam user plausibly sh
 | light_change | relative | -0.9-1 | ``lighting.gain_end`` = gain x (1 + change) |
 | light_change_s | s | 0-60 | ``lighting.change_span``: the change's duration, mid-clip |
 | temperature_k | K | 2000-10000 | ``lighting.temperature_k``: the light's colour |
+| fill | share | 0-0.8 | ``lighting.fill``: a second light's share, colouring skin's shade |
+| fill_temperature_k | K | 2000-10000 | ``lighting.fill_temperature_k``: that light's colour |
+| fill_tint | 1 - green | -0.5-0.8 | ``lighting.fill_tint``: its tint (positive: purple) |
 | noise | DN | 0-20 | ``camera.noise_sigma``: sensor noise at mid grey, gain 1 |
 | face_crossing | share | 0-1 | ``motion.face_crossing``: 0 never over the face, 1 through it |
 | clutter | objects | 0-20 | ``scene.clutter`` (rounded) |
 | skin_tone | 0-1 | 0-1 | ``person.skin_rgb``: light (0) to dark (1) along the skin locus |
 | sleeve_length | share | 0-1 | ``sleeve_length``: 0 short (mid upper arm), 1 long (to the wrist) |
-| hand_forward_m | m | 0-0.6 | ``scene.hand_forward_m``: the hand this far before the face, toward the lens |
-| lens_distortion | k1 | -0.4-0.4 | ``camera.distortion``: radial distortion (negative: wide-angle barrel) |
-| bystander_speed_mps | m/s | 0-2 | ``scene.second_person_speed_mps``: the person behind walks (with ``scene.second_person``) |
+| hand_forward_m | m | 0-0.6 | ``scene.hand_forward_m``: the hand before the face |
+| lens_distortion | k1 | -0.14-0.4 | ``camera.distortion``: radial; negative: barrel |
+| bystander_speed_mps | m/s | 0-2 | ``scene.second_person_speed_mps``: they walk |
 """
 
 from __future__ import annotations
@@ -90,13 +93,17 @@ FACTORS = {f.name: f for f in (
     Factor("light_change", -0.9, 1.0, (-0.4, 0.4), _light_change),
     Factor("light_change_s", 0.0, 60.0, (0.3, 4.0), _light_change_s),
     Factor("temperature_k", 2000.0, 10000.0, (3000.0, 6500.0), _key("lighting", "temperature_k")),
+    Factor("fill", 0.0, 0.8, (0.2, 0.5), _key("lighting", "fill")),
+    Factor("fill_temperature_k", 2000.0, 10000.0, (2500.0, 5000.0),
+           _key("lighting", "fill_temperature_k")),
+    Factor("fill_tint", -0.5, 0.8, (-0.1, 0.3), _key("lighting", "fill_tint")),
     Factor("noise", 0.0, 20.0, (1.0, 4.0), _key("camera", "noise_sigma")),
     Factor("face_crossing", 0.0, 1.0, (0.0, 1.0), _key("motion", "face_crossing")),
     Factor("clutter", 0.0, 20.0, (0.0, 12.0), _key("scene", "clutter", lambda v: int(round(v)))),
     Factor("skin_tone", 0.0, 1.0, (0.0, 1.0), _skin_tone),
     Factor("sleeve_length", 0.0, 1.0, (0.0, 1.0), _key(None, "sleeve_length")),
     Factor("hand_forward_m", 0.0, 0.6, (0.05, 0.4), _key("scene", "hand_forward_m")),
-    Factor("lens_distortion", -0.4, 0.4, (-0.15, 0.0), _key("camera", "distortion")),
+    Factor("lens_distortion", -0.14, 0.4, (-0.14, 0.0), _key("camera", "distortion")),
     Factor("bystander_speed_mps", 0.0, 2.0, (0.0, 1.2),
            _key("scene", "second_person_speed_mps")),
 )}

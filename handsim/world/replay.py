@@ -13,6 +13,7 @@ import numpy as np
 
 from handsim.world import trajectory
 from handsim.world.posture import CURL_ENDS, POSTURES
+from handsim.world.rig import WRIST_LIMIT_DEG
 from handsim.world.scenario import Motion
 
 
@@ -62,23 +63,52 @@ def posture_names(curl) -> list[tuple[int, str]]:
 
 
 
+#: The finger drives' natural frequency [Hz] under measured curls: a real clip's curls already
+#: move as fast as its fingers did, so the drives follow them within a frame or two at 30 fps
+#: (a scripted posture change's drives, at FINGER_HZ, take 0.2-0.4 s).
+CURL_HZ = 12.0
 #: Where a replay's arm may pivot: a grid this many steps a side over the region from
 #: PIVOT_SPAN[0] to PIVOT_SPAN[1] arm reaches around the path's centre.
 PIVOT_GRID, PIVOT_SPAN = 41, (-1.0, 1.0)
 
 
-def reaching_pivot(wrist: np.ndarray, default: np.ndarray, near: float, far: float
+def reaching_pivot(wrist: np.ndarray, default: np.ndarray, near: float, far: float,
+                   roll: np.ndarray | None = None, arm: tuple[float, float] | None = None
                    ) -> np.ndarray:
     """The arm's pivot [m] from which the two-link arm reaches the most of the ``wrist`` path
-    (within ``near`` to ``far`` of it), nearest ``default`` (the body model's) among the best,
-    and never above the path's lowest point: a real arm comes up from below."""
-    pts = wrist[:: max(len(wrist) // 400, 1)]
+    (within ``near`` to ``far`` of it) and, given the palm's ``roll`` [rad] there and the
+    ``arm``'s (upper, forearm) lengths [m], bends the wrist within its limit
+    (:data:`~handsim.world.rig.WRIST_LIMIT_DEG`, the elbow placed as the rig places it),
+    nearest ``default`` (the body model's) among the best, and never above the path's lowest
+    point: a real arm comes up from below."""
+    step = max(len(wrist) // 400, 1)
+    pts = wrist[::step]
     centre = np.median(pts, axis=0)
     steps = np.linspace(*PIVOT_SPAN, PIVOT_GRID) * far
     gx, gy = np.meshgrid(centre[0] + steps, centre[1] + steps)
     cand = np.stack([gx.ravel(), gy.ravel()], 1)
     cand = np.vstack([default[None], cand[cand[:, 1] <= pts[:, 1].min()]])
     d = np.hypot(*(pts[None, :, :] - cand[:, None, :]).transpose(2, 0, 1))
-    missed = np.count_nonzero((d < near) | (d > far), axis=1)
+    missed = (d < near) | (d > far)
+    if roll is not None and arm is not None:
+        missed |= _bent_too_far(cand, pts, roll[::step], *arm)
+    missed = np.count_nonzero(missed, axis=1)
     best = np.flatnonzero(missed == missed.min())
     return cand[best[np.argmin(np.hypot(*(cand[best] - default).T))]]
+
+
+def _bent_too_far(pivots: np.ndarray, wrist: np.ndarray, roll: np.ndarray, upper: float,
+                  fore: float) -> np.ndarray:
+    """(C, P) whether the arm from each of ``pivots`` (C, 2) to each ``wrist`` (P, 2), its
+    elbow out and below as :func:`~handsim.world.rig._elbow_ik` puts it, bends the wrist past
+    WRIST_LIMIT_DEG to give the palm its ``roll`` (P,) [rad]."""
+    d = wrist[None] - pivots[:, None]
+    dist = np.clip(np.hypot(d[..., 0], d[..., 1]), 1e-6, (upper + fore) * 0.999)
+    along = (upper**2 - fore**2 + dist**2) / (2 * dist)
+    across = np.sqrt(np.clip(upper**2 - along**2, 0.0, None))
+    u = d / dist[..., None]
+    elbow = pivots[:, None] + along[..., None] * u + across[..., None] * np.stack(
+        [-u[..., 1], u[..., 0]], -1)
+    forearm = np.arctan2(wrist[None, :, 1] - elbow[..., 1], wrist[None, :, 0] - elbow[..., 0])
+    bend = (roll[None] - forearm + np.pi) % (2 * np.pi) - np.pi
+    return np.abs(bend) > np.radians(WRIST_LIMIT_DEG)

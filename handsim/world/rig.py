@@ -45,7 +45,9 @@ N_JOINTS = len(LIMITS_DEG)
 FINGER_HZ, FINGER_ZETA = 3.5, 0.8
 ARM_HZ, ARM_ZETA, ROLL_HZ = 6.0, 0.85, 5.0
 ELBOW_LIMIT_DEG = (-172.0, -8.0)  # forearm angle minus upper-arm angle: elbow out and down
-WRIST_LIMIT_DEG = 65.0
+#: Palmar flexion and extension of a real wrist reach ~80 and ~70 deg; signers' hands hang
+#: 70-90 deg off the forearm (two_hands clips).
+WRIST_LIMIT_DEG = 80.0
 SEGMENT_DENSITY = 1000.0  # kg/m^3 of water, for segment masses (bodies ~ cylinders)
 GROUP = 1  # ShapeFilter group of every rig shape: no self-collision
 FLEX_ANCHOR_X = 50.0  # [m] where the sagittal finger chains hang, far from the arm
@@ -75,8 +77,10 @@ class Rig:
     """The pymunk space holding one arm and hand; :meth:`step` advances it by one frame."""
 
     def __init__(self, hand_length_m: float, shoulder: np.ndarray, wrist: np.ndarray,
-                 hand_angle: float, fps: float, substeps: int = 8) -> None:
+                 hand_angle: float, fps: float, substeps: int = 8,
+                 finger_hz: float = FINGER_HZ) -> None:
         self.length = hand_length_m
+        self.finger_hz = finger_hz
         self.dt = 1.0 / (fps * substeps)
         self.substeps = substeps
         self.space = pymunk.Space()
@@ -170,7 +174,7 @@ class Rig:
                offset: float = 0.0) -> None:
         lo, hi = np.radians(LIMITS_DEG[joint])
         self.space.add(pymunk.RotaryLimitJoint(a, b, lo + offset, hi + offset))
-        k, c = _spring_constants(inertia, FINGER_HZ, FINGER_ZETA)
+        k, c = _spring_constants(inertia, self.finger_hz, FINGER_ZETA)
         # Chipmunk's rotary spring drives a.angle - b.angle to its rest angle (the limit joint
         # measures b - a), hence the minus signs here and in set_posture.
         spring = pymunk.DampedRotarySpring(a, b, -offset, k, c)

@@ -3,8 +3,9 @@ robustness tests that should not overfit the shipped suites.
 
 What is drawn, besides the factors (:data:`handsim.world.factors.FACTORS`, their ``sample``
 ranges): the person (one of ``scenarios/people.toml``, their skin tone then set by the
-``skin_tone`` factor), the path kind (across, around or free), whether the posture changes, and
-the scenario's own seed. The clip has RANDOM_FRAMES frames unless ``frames`` is fixed.
+``skin_tone`` factor), the path kind (across, around or free), whether the posture changes, the
+scenario's own seed, and whether a second person is behind the user (walking at the
+``bystander_speed_mps`` factor). The clip has RANDOM_FRAMES frames unless ``frames`` is fixed.
 """
 
 from __future__ import annotations
@@ -18,12 +19,18 @@ from handsim.world import factors as fx
 from handsim.world.scenario import MAX_SEED, MOTIONS, Scenario, load_people, parse_scenario
 
 RANDOM_FRAMES = 300  # [frames] 10 s at 30 fps, a quick-suite clip
-CHOICES = ("person", "kind", "posture_change", "frames")
+CHOICES = ("person", "kind", "posture_change", "second_person", "frames")
+#: The share of random scenarios with a second person behind the user. Real footage shows one
+#: less often (one real clip in nine, people moving behind a close-up wave; none of 40 real
+#: photos of people gesturing at home and at work), but it defeats every flock there, so
+#: robustness runs see it at three times that rate.
+SECOND_PERSON_SHARE = 0.3
 
 
 def sample_scenario(rng: np.random.Generator, **fixed: Any) -> Scenario:
     """A scenario drawn from ``rng``; ``fixed`` sets any factor (``speed_mps=1.5``) or choice
-    (``person``, ``kind``, ``posture_change``, ``frames``). The same draws, the same scenario."""
+    (``person``, ``kind``, ``posture_change``, ``second_person``, ``frames``). The same draws,
+    the same scenario."""
     unknown = sorted(set(fixed) - set(fx.FACTORS) - set(CHOICES))
     if unknown:
         raise ScenarioError(f"sample_scenario: unknown factor {unknown[0]!r}; give one of "
@@ -34,10 +41,12 @@ def sample_scenario(rng: np.random.Generator, **fixed: Any) -> Scenario:
              "posture_change": bool(rng.random() < 0.5),
              "seed": int(rng.integers(0, MAX_SEED))}
     values = fx.sample_factors(rng, {k: v for k, v in fixed.items() if k in fx.FACTORS})
+    draws["second_person"] = bool(rng.random() < SECOND_PERSON_SHARE)  # after the factors
     choice = {**draws, **{k: v for k, v in fixed.items() if k in CHOICES}}
     data = {"frames": choice.get("frames", RANDOM_FRAMES), "seed": draws["seed"],
             "person": choice["person"],
             "motion": {"kind": choice["kind"], "posture_change": choice["posture_change"]},
+            "scene": {"second_person": bool(choice["second_person"])},
             "factors": values}
     name = f"random/{fx.digest(data)}"
     return parse_scenario(data, "sample_scenario", name)

@@ -151,10 +151,9 @@ class Scenario:
             raise ScenarioError(f"{self.name}: 'motion.path' has {len(path)} points, fewer than "
                                 f"the {self.frames} frames")
         bg = self.scene.background
-        if bg != "office" and not bg.startswith("photo:"):
-            raise ScenarioError(
-                f"{self.name}: 'scene.background' must be 'office' or 'photo:<name>', got {bg!r}"
-            )
+        if bg not in ("office", "plain") and not bg.startswith("photo:"):
+            raise ScenarioError(f"{self.name}: 'scene.background' must be 'office', 'plain' or "
+                                f"'photo:<name>', got {bg!r}")
 
     @property
     def type(self) -> str:

@@ -15,13 +15,13 @@ import numpy as np
 
 from handsim.world import replay, trajectory
 from handsim.world.body import RIGHT_ARM_PIVOT_M, RIGHT_SHOULDER_M
-from handsim.world.camera import Camera
+from handsim.world.camera import Camera, undistort
 from handsim.world.exposure import auto_exposure, white_balance
 from handsim.world.hand_dimensions import FOREARM, UPPER_ARM
 from handsim.world.lighting import LightingTimeline
 from handsim.world.plate_track import HAND_PER_FACE_BOX, PlateTrack, plate_index, seated_shoulder
 from handsim.world.posture import POSTURES, curl_vector
-from handsim.world.rig import HandPose, Rig
+from handsim.world.rig import FINGER_HZ, HandPose, Rig
 from handsim.world.scenario import REPLAY, Scenario
 
 #: Physics sub-steps per frame (240 Hz at 30 fps keeps the finger springs stable).
@@ -58,8 +58,11 @@ def make_layout(scenario: Scenario, camera: Camera, rng: np.random.Generator,
                 plate: PlateTrack | None = None) -> Layout:
     """Where the face sits and how big things are: drawn at rest with some jitter, or, over a
     plate, where the plate's face is, with the depths that make the hand as long as the face's
-    box is high (:data:`~handsim.world.plate_track.HAND_PER_FACE_BOX`)."""
+    box is high (:data:`~handsim.world.plate_track.HAND_PER_FACE_BOX`). Places given in the
+    picture (a plate's face, ``scene.face_box``, ``scene.shoulder``) are where the lens
+    (``camera.distortion``) shows them: the layout holds the pinhole's."""
     sc = scenario.scene
+    k1 = scenario.camera.distortion
     d_body = sc.distance_m
     d_hand = d_body - sc.hand_forward_m
     face = (camera.width * FACE_X_FRACTION + rng.uniform(-1, 1) * FACE_X_JITTER_PX,
@@ -74,6 +77,8 @@ def make_layout(scenario: Scenario, camera: Camera, rng: np.random.Generator,
         face = (x + w / 2, y + h / 2 - FINDER_BOX_DROP * face_h)
         d_body = camera.focal_px * scenario.person.face_height_m / face_h
         d_hand = d_body - sc.hand_forward_m
+    if k1 and (plate is not None or sc.face_box is not None):
+        face = tuple(undistort(np.array(face, float), k1, camera.width, camera.height))
     if hand_px is not None:
         d_hand = camera.focal_px * scenario.person.hand_length_m / hand_px
         if plate is not None or sc.face_box is None:
@@ -82,7 +87,10 @@ def make_layout(scenario: Scenario, camera: Camera, rng: np.random.Generator,
     shoulder_px = np.array(face) + np.array(RIGHT_SHOULDER_M) * s_body
     pivot_px = np.array(face) + np.array(RIGHT_ARM_PIVOT_M) * s_body
     if plate is not None or sc.shoulder is not None:
-        shoulder_px, pivot_px = _plate_arm(sc.shoulder, face, s_body, camera.height)
+        given = sc.shoulder
+        if k1 and given is not None:
+            given = undistort(np.array(given, float), k1, camera.width, camera.height)
+        shoulder_px, pivot_px = _plate_arm(given, face, s_body, camera.height)
     return Layout(face, d_body, d_hand, s_body, camera.scale(d_hand),
                   camera.unproject(np.array(face), d_hand),
                   camera.unproject(shoulder_px, d_hand), camera.unproject(pivot_px, d_hand))
@@ -116,10 +124,14 @@ class Scene:
         far = REACH_FRACTION * (UPPER_ARM + FOREARM) * L
         if motion.kind == REPLAY:
             wrist, self.roll = replay.wrist_and_roll(motion, n, SUBSTEPS, dt, rng)
+            k1 = scenario.camera.distortion  # the path is where the lens shows the wrist
+            if k1:
+                wrist = undistort(wrist, k1, self.camera.width, self.camera.height)
             wrist = self.camera.unproject(wrist, self.layout.hand_depth_m)
             if scenario.scene.shoulder is None:  # seat the arm where it reaches the path
                 self.layout = _moved_arm(self.layout, replay.reaching_pivot(
-                    wrist, self.layout.pivot_hand_m, near, far))
+                    wrist, self.layout.pivot_hand_m, near, far, self.roll,
+                    (UPPER_ARM * L, FOREARM * L)))
         else:
             centre = self._face_path(n) + trajectory.hand_path(motion, n, dt, rng)
             self.roll = trajectory.hand_roll(n, dt, rng)
@@ -135,7 +147,7 @@ class Scene:
         self._picture = brightness[:, None] * white_balance(self.lighting.temperature_k,
                                                             self.fps, scenario.camera)
         self.rig = Rig(L, self.layout.pivot_hand_m, self.wrist_targets[0], float(self.roll[0]),
-                       self.fps, SUBSTEPS)
+                       self.fps, SUBSTEPS, FINGER_HZ if motion.curl is None else replay.CURL_HZ)
         self.rig.set_posture_now(self._posture_targets(0))
         self.frame = 0
         self.posture = self.postures[0][1]
@@ -175,6 +187,9 @@ class Scene:
             return self.layout.face_hand_m
         frames = n // SUBSTEPS + 1
         px = self.plate.centres(frames, self.fps)
+        k1 = self.scenario.camera.distortion
+        if k1:  # the plate's faces are where the lens shows them
+            px = undistort(px, k1, self.camera.width, self.camera.height)
         t = np.arange(n) / SUBSTEPS
         track = np.stack([np.interp(t, np.arange(frames), px[:, c]) for c in range(2)], 1)
         return self.camera.unproject(track, self.layout.hand_depth_m)

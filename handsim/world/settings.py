@@ -28,6 +28,16 @@ class Lighting:
     temperature_end_k: float | None = field(default=None, metadata=bounded(2000, 10000))
     azimuth_deg: float = field(default=120.0, metadata=bounded(-360, 360))  # 90: from above
     shading: float = field(default=0.35, metadata=bounded(0.0, 1.0))  # key-light contrast
+    #: A fill light of another colour than the room's (its bounce light, a second lamp, a
+    #: screen): its share of a lit surface's light, its colour temperature [K] and green-magenta
+    #: tint (green times 1 - tint). It colours the shade of rounded surfaces, so skin changes
+    #: colour with its shading (:func:`handsim.world.lighting.key_over_room`). By default a warm
+    #: lamp's: real webcam skin is more saturated in its shade, saturation falling as
+    #: brightness^-0.36 to ^-0.85 over a hand (median -0.59, six clips), which this gives
+    #: (-0.54 over the quick suite; colourless shading: +0.22).
+    fill: float = field(default=0.4, metadata=bounded(0.0, 0.8))
+    fill_temperature_k: float = field(default=2700.0, metadata=bounded(2000, 10000))
+    fill_tint: float = field(default=0.0, metadata=bounded(-0.5, 0.8))
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -52,8 +62,9 @@ class CameraConfig:
     jpeg_quality: int = field(default=0, metadata=bounded(0, 100))  # 0: no compression
     fps: float = field(default=30.0, metadata=bounded(5, 120))
     #: Radial lens distortion k1 over the half-diagonal (r' = r (1 + k1 r^2)): negative is a
-    #: wide-angle webcam's barrel; 0 a pinhole.
-    distortion: float = field(default=0.0, metadata=bounded(-0.4, 0.4))
+    #: wide-angle webcam's barrel; 0 a pinhole. Below -0.14 the one-term model folds back
+    #: before the frame's corners (at r = 1 / sqrt(-3 k1)), so the range stops there.
+    distortion: float = field(default=0.0, metadata=bounded(-0.14, 0.4))
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -63,7 +74,9 @@ class CameraConfig:
 class SceneConfig:
     """What surrounds the user, and where the user sits [m]."""
 
-    background: str = "office"  # "office" or "photo:<scikit-image data name>"
+    background: str = "office"  # "office", "plain" (a bare wall) or "photo:<skimage name>"
+    #: The wall's colour (sRGB under neutral light) in place of one of the office's paints.
+    wall_rgb: tuple[int, int, int] | None = field(default=None, metadata=bounded(0, 255))
     second_person: bool = False
     #: The second person's walking speed across the room behind the user [m/s]; 0 stands still.
     second_person_speed_mps: float = field(default=0.0, metadata=bounded(0.0, 2.0))

@@ -16,6 +16,8 @@ the hand):
 - ``hand_r``, ``hand_g``, ``hand_r_spread``, ``face_r``, ``face_g``, ``face_r_spread``: the
   chromaticity (mean and spread of r) in the inner half of each box; ``hand_grain``,
   ``face_grain``: the fine grain of its grey there [DN] (:func:`~.image_measures.grain`);
+  ``hs_overlap``: how alike their colours are there, the Bhattacharyya coefficient of their
+  hue-saturation histograms, while the hand is away from the face (:mod:`~.colour_overlap`);
 - ``corners_hand``, ``corners_face``, ``corners_background``: ``goodFeaturesToTrack`` corners
   (quality 0.01, 3 px apart) per 1000 px in each region; ``corners_around_hand``: their
   density in a ring around the hand box (RING of its size each side) over that inside it,
@@ -54,6 +56,7 @@ from collections.abc import Iterable, Mapping
 import cv2
 import numpy as np
 
+from handsim.eval.fidelity.colour_overlap import hs_overlap, inner_half
 from handsim.eval.fidelity.image_measures import blur_length, chroma, grain
 from handsim.io.frame_stats import FLAT_DN, block_spread, temporal_noise
 
@@ -68,16 +71,6 @@ FACE_OVERLAP = 0.1  # share of the hand box's area over the face box: a window "
 BOOTSTRAP, RNG_SEED = 200, 7
 LIGHT_RANGE, LIGHT_HAND_MARGIN = (30, 220), 0.5  # [DN]; share of the hand box's size
 RING = 0.25  # the ring around the hand box, each side, as a share of the box's size
-
-
-def _inner(box, shape) -> tuple[int, int, int, int] | None:
-    """The inner half (by side) of box (x, y, w, h), clipped to the frame, as slice bounds."""
-    if box is None or not np.all(np.isfinite(box)) or box[2] < 4 or box[3] < 4:
-        return None
-    x, y, w, h = box
-    x0, y0 = int(max(x + w / 4, 0)), int(max(y + h / 4, 0))
-    x1, y1 = int(min(x + 3 * w / 4, shape[1])), int(min(y + 3 * h / 4, shape[0]))
-    return (x0, y0, x1, y1) if x1 - x0 >= 2 and y1 - y0 >= 2 else None
 
 
 def _clip_box(box, shape) -> tuple[int, int, int, int] | None:
@@ -123,9 +116,10 @@ class ClipMeter:
         if hb is not None:
             self._hand(frame, gray, hand_box, centre)
         self.prev_centre = centre
-        self._region("face", frame, gray, _inner(face_box, frame.shape))
+        self._region("face", frame, gray, inner_half(face_box, frame.shape))
         hand_at_face = at_face(hand_box, face_box)
         self._corners(gray, hb, _clip_box(face_box, frame.shape), hand_at_face)
+        self._put("hs_overlap", np.nan if hand_at_face else hs_overlap(frame, hand_box, face_box))
         self.window.append((gray, hb, None if hand_box is None else hand_box[2], hand_at_face))
         self._survival()
         spread = block_spread(gray)
@@ -164,7 +158,7 @@ class ClipMeter:
             self._put(f"{region}_grain", grain(gray[sl]))
 
     def _hand(self, frame, gray, hand_box, centre) -> None:
-        inner = _inner(hand_box, frame.shape)
+        inner = inner_half(hand_box, frame.shape)
         self._region("hand", frame, gray, inner)
         if self.prev_centre is None:
             return

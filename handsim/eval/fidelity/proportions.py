@@ -1,9 +1,10 @@
 """Real hands' proportions from landmark files, and the rig's beside them.
 
 A landmark file is a CSV in MediaPipe's layout (``file`` or ``frame``, ``detected``, then
-``x0,y0 .. x20,y20`` in px), as the outside detector writes. Only open hands count (all four
-fingers straight, :func:`handsim.world.anatomy.straight`). Every source (file) weighs the same
-however many frames it has, so one long clip of one person does not stand for everyone.
+``x0,y0 .. x20,y20`` in px; a two-hand file adds ``hand``, each hand's identity), as the outside
+detector writes. Only open hands count (all four fingers straight,
+:func:`handsim.world.anatomy.straight`). Every source (file) weighs the same however many frames
+it has, so one long clip of one person does not stand for everyone.
 
 Finger widths come from the images when a file names them (a ``file`` column, images beside the
 CSV): across the proximal phalanx, at 60 % of its length from the MCP, the first colour-gradient
@@ -31,14 +32,20 @@ TOL = 1e-6  # landmark files round: a value on a quartile still counts as inside
 
 def read_landmarks(path: Path) -> list[tuple[str, np.ndarray]]:
     """(image name or frame number, (21, 2) keypoints) of every detected hand in ``path``."""
+    return [(key, kp) for key, _, kp in read_landmark_rows(path)]
+
+
+def read_landmark_rows(path: Path) -> list[tuple[str, str, np.ndarray]]:
+    """(image name or frame number, hand identity, (21, 2) keypoints) of every detected hand in
+    ``path``; the identity is a two-hand file's ``hand`` column (``A``, ``B``), else ``""``."""
     try:
         with open(path, newline="") as fh:
             rows = list(csv.DictReader(fh))
         cols = [f"{c}{i}" for i in range(21) for c in "xy"]
-        return [(r.get("file") or r.get("frame", ""),
+        return [(r.get("file") or r.get("frame", ""), r.get("hand") or "",
                  np.array([float(r[c]) for c in cols]).reshape(21, 2))
                 for r in rows if r.get("detected") == "1"]
-    except (OSError, KeyError, ValueError, TypeError) as exc:
+    except (OSError, KeyError, ValueError, TypeError, csv.Error) as exc:
         raise HandsimError(f"{path}: not a landmark file ({exc}); give CSVs with columns "
                            "detected,x0,y0,...,x20,y20") from None
 

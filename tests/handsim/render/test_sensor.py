@@ -37,3 +37,19 @@ def test_more_gain_more_noise():
         tile.apply(frame, np.random.default_rng(1), scale=scale)
         stds.append(frame.astype(float).std())
     assert stds[1] == pytest.approx(2 * stds[0], rel=0.15)
+
+
+def test_the_noise_is_mostly_grey_as_a_webcam_s_chroma_denoising_leaves_it():
+    # Real webcams: temporal noise in Cr and Cb 0.16-0.53 of that in Y (median 0.36).
+    import cv2
+
+    before = np.full((240, 320, 3), 128, np.uint8)
+    tile = NoiseTile(4.0, 240, 320, np.random.default_rng(0))
+    a, b = before.copy(), before.copy()
+    tile.apply(a, np.random.default_rng(1))
+    tile.apply(b, np.random.default_rng(2))
+    d = cv2.cvtColor(a, cv2.COLOR_RGB2YCrCb).astype(float) - cv2.cvtColor(
+        b, cv2.COLOR_RGB2YCrCb).astype(float)
+    luma, chroma = d[..., 0].std(), (d[..., 1].std() + d[..., 2].std()) / 2
+    assert 0.25 < chroma / luma < 0.5
+    assert a.astype(float).std() == pytest.approx(4.0, rel=0.15)  # each channel's std: sigma

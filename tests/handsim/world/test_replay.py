@@ -36,7 +36,8 @@ def _run(scenario, seed=0):
 def test_the_wrist_follows_the_replayed_path_to_a_few_pixels():
     s = _replay(roll_deg=[90.0] * N)
     _, infos = _run(s)
-    err = [np.hypot(*(i["hand_keypoints"][0] - np.array(p))) for i, p in zip(infos, s.motion.path)]
+    err = [np.hypot(*(i["hand_keypoints"][0] - np.array(p)))
+           for i, p in zip(infos, s.motion.path[:N], strict=True)]
     assert np.median(err) < 3.0 and max(err) < 8.0, err
 
 
@@ -91,7 +92,7 @@ def test_a_replay_is_deterministic():
     s = _replay(curl=[[0.3] * 5] * N)
     a = [i["hand_keypoints"] for i in _run(s)[1]]
     b = [i["hand_keypoints"] for i in _run(s)[1]]
-    assert all(np.array_equal(x, y) for x, y in zip(a, b))
+    assert all(np.array_equal(x, y) for x, y in zip(a, b, strict=True))
 
 
 @pytest.mark.parametrize("motion, message", [
