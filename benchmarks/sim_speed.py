@@ -11,9 +11,11 @@ the throughput without the vector env's own cost: their steps/s summed. The same
 the arm and hand (``[scene] hand = false``), run in turn with the one-process runs, gives the
 floor the rest of a step (physics, room, noise, truth) sets, and so what the hand layer costs.
 With ``--plate`` the scenario runs over that plate (read and measured once per env, before the
-clock starts). With ``--json`` the last line is
+clock starts). ``--against quick/001`` also runs that scenario in turn with the one-process runs
+and gives the ratio of the two (a twin's speed against the quick suite's, in one machine state).
+With ``--json`` the last line is
 ``{"steps_per_s": ..., "steps_per_s_2proc": ..., "steps_per_s_2indep": ...,
-"steps_per_s_no_hand": ...}``.
+"steps_per_s_no_hand": ..., "against": ..., "ratio": ...}``.
 """
 
 from __future__ import annotations
@@ -92,16 +94,20 @@ def main() -> None:
     p.add_argument("--scenario", default="quick/001")
     p.add_argument("--steps", type=args.positive, default=300)
     p.add_argument("--repeats", type=args.positive, default=5)
+    p.add_argument("--against", default=None, help="a scenario to compare with, in turn")
     args.plate_options(p)
     a = p.parse_args()
     try:
         scenario = args.over_plate(load_scenario(a.scenario), a)
         bare = dataclasses.replace(scenario, scene=dataclasses.replace(scenario.scene,
                                                                        hand=False))
-        one, no_hand = [], []
+        other = None if a.against is None else load_scenario(a.against)
+        one, no_hand, against = [], [], []
         for _ in range(a.repeats):  # in turn: their ratio is measured in one machine state
             one.append(one_process(scenario, a.steps))
             no_hand.append(one_process(bare, a.steps))
+            if other is not None:
+                against.append(one_process(other, a.steps))
     except HandsimError as exc:  # a bad scenario or plate: one line, before any worker starts
         p.exit(args.EXIT_USER_ERROR, f"{p.prog}: error: {exc}\n")
     two = [two_processes(scenario, a.steps) for _ in range(a.repeats)]
@@ -118,10 +124,17 @@ def main() -> None:
           + ", ".join(f"{v:.0f}" for v in indep))
     print(f"no hand   : {r0:7.1f} steps/s  (the arm and hand cost {1000 / r1 - 1000 / r0:.2f} "
           "ms of a step)  runs: " + ", ".join(f"{v:.0f}" for v in no_hand))
+    figures = {"steps_per_s": round(r1, 1), "steps_per_s_2proc": round(r2, 1),
+               "steps_per_s_2indep": round(r3, 1), "steps_per_s_no_hand": round(r0, 1)}
+    if against:
+        ra = statistics.median(against)
+        ratio = statistics.median(x / y for x, y in zip(one, against, strict=True))
+        print(f"against   : {ra:7.1f} steps/s on {a.against}; ratio {ratio:.2f}x (median of "
+              "the runs' ratios)")
+        figures.update(against=a.against, against_steps_per_s=round(ra, 1),
+                       ratio=round(ratio, 3))
     if a.json:
-        print(json.dumps({"steps_per_s": round(r1, 1), "steps_per_s_2proc": round(r2, 1),
-                          "steps_per_s_2indep": round(r3, 1),
-                          "steps_per_s_no_hand": round(r0, 1)}))
+        print(json.dumps(figures))
 
 
 if __name__ == "__main__":

@@ -6,12 +6,12 @@ Figure 3), ``track`` (a camera, video or folder, live; ``--augment``: a simulate
 judged exactly), ``score`` (a tracker on an annotated clip), ``record-plate`` (a plate from a
 camera, checked), ``render`` (a scenario to video, truth CSV and contact sheet), ``fidelity``
 (the sim-to-real gap), ``anatomy`` (hand proportions from landmark files, beside the rig's),
-``postures`` and ``list`` (the shipped scenarios). User mistakes print one line and exit with
-status 2, without a traceback.
+``postures`` and ``list`` (the shipped scenarios), ``twin`` (a scenario that replays a real
+clip). User mistakes print one line and exit with status 2, without a traceback.
 
 One module per family: :mod:`~.runs` (bench, sweep, stress), :mod:`~.clips` (render,
-fidelity, anatomy, postures, list), :mod:`~.live` (track, score, record-plate); :mod:`~.args`
-holds the shared argument types.
+fidelity, anatomy, postures, list), :mod:`~.live` (track, score, record-plate), :mod:`~.twin`
+(twin); :mod:`~.args` holds the shared argument types.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ import os
 import signal
 import sys
 
-from handsim.cli import args, clips, live, runs
+from handsim.cli import args, clips, live, runs, twin, validate
 from handsim.cli.args import EXIT_BROKEN_PIPE, EXIT_INTERRUPTED, EXIT_USER_ERROR
 from handsim.errors import HandsimError
 
@@ -35,6 +35,8 @@ def build_parser() -> argparse.ArgumentParser:
     runs.add_parsers(sub)
     live.add_parsers(sub)
     clips.add_parsers(sub)
+    twin.add_parsers(sub)
+    validate.add_parsers(sub)
     return parser
 
 

@@ -1,0 +1,189 @@
+"""A real clip read into the simulator's frame: its frames fitted to 640x480, its truth and hand
+landmarks mapped through the same fit, so the real clip and its twin share one frame.
+
+A frame is fitted as :func:`handsim.io.video.fit_frame` fits it: scaled to cover 640x480 with
+the aspect kept, then cropped about the centre. A point (x, y) of the source therefore lands at
+(x * sx - x0, y * sy - y0) (:func:`fit_transform`), with the scales of the rounded resized size.
+
+Landmark files are read by :func:`handsim.eval.fidelity.proportions.read_landmark_rows`:
+``NAME.landmarks.csv`` (one hand, a ``frame`` column), ``NAME.hands.csv`` (two hands, a ``hand``
+identity column: the identity whose landmarks' bounds match the truth box is the clip's hand),
+or ``landmarks.csv`` inside a frame folder (a ``file`` column naming each image).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from handsim.errors import HandsimError
+from handsim.eval.fidelity.proportions import read_landmark_rows
+from handsim.eval.formats.truth_csv import read_truth
+from handsim.io.video import IMAGE_SUFFIXES, fit_frame
+from handsim.world.camera import FRAME_H, FRAME_W
+
+#: Landmark files looked for beside a video NAME.ext (or its truth), in this order.
+LANDMARK_SUFFIXES = (".landmarks.csv", ".hands.csv")
+#: The landmark file inside a frame folder.
+FOLDER_LANDMARKS = "landmarks.csv"
+
+
+@dataclass(frozen=True)
+class RealClip:
+    """A real clip in the simulator's frame.
+
+    ``frames``: every frame fitted to 640x480 RGB uint8; ``centroid`` (N, 2), ``box`` (N, 4)
+    x, y, w, h [px] and ``visible`` (N,) the truth mapped through the same fit (NaN and 0 where
+    the truth has no hand; ``visible`` also scaled by the share of the box inside the fitted
+    frame); ``landmarks`` (N, 21, 2) [px] mapped likewise, NaN where none was found, or None.
+    """
+
+    name: str
+    source: str
+    fps: float
+    frames: tuple[np.ndarray, ...]
+    centroid: np.ndarray
+    box: np.ndarray
+    visible: np.ndarray
+    landmarks: np.ndarray | None
+
+    def __len__(self) -> int:
+        return len(self.frames)
+
+
+def fit_transform(width: int, height: int) -> tuple[float, float, float, float]:
+    """(sx, sy, x0, y0): a source frame of ``width`` x ``height`` fitted to 640x480 as
+    :func:`~handsim.io.video.fit_frame` does maps (x, y) to (x * sx - x0, y * sy - y0)."""
+    s = max(FRAME_W / width, FRAME_H / height)
+    w, h = max(FRAME_W, int(round(width * s))), max(FRAME_H, int(round(height * s)))
+    return w / width, h / height, float((w - FRAME_W) // 2), float((h - FRAME_H) // 2)
+
+
+def map_points(points: np.ndarray, size: tuple[int, int]) -> np.ndarray:
+    """(..., 2) points [px of a ``size`` = (w, h) source] in the fitted frame; NaN stays NaN."""
+    sx, sy, x0, y0 = fit_transform(*size)
+    p = np.asarray(points, np.float64)
+    return np.stack([p[..., 0] * sx - x0, p[..., 1] * sy - y0], -1)
+
+
+def map_boxes(boxes: np.ndarray, size: tuple[int, int]) -> np.ndarray:
+    """(N, 4) boxes x, y, w, h [px of a ``size`` source] in the fitted frame."""
+    sx, sy, _, _ = fit_transform(*size)
+    b = np.asarray(boxes, np.float64)
+    return np.concatenate([map_points(b[:, :2], size), b[:, 2:] * (sx, sy)], 1)
+
+
+def share_inside(boxes: np.ndarray) -> np.ndarray:
+    """(N,) share of each box's area inside the 640x480 frame (0 for a NaN box)."""
+    b = np.nan_to_num(np.asarray(boxes, np.float64))
+    x1, y1 = b[:, 0] + b[:, 2], b[:, 1] + b[:, 3]
+    w = np.clip(np.minimum(x1, FRAME_W) - np.maximum(b[:, 0], 0), 0, None)
+    h = np.clip(np.minimum(y1, FRAME_H) - np.maximum(b[:, 1], 0), 0, None)
+    area = b[:, 2] * b[:, 3]
+    whole = (b[:, 0] >= 0) & (b[:, 1] >= 0) & (x1 <= FRAME_W) & (y1 <= FRAME_H)
+    share = np.minimum(w * h / np.where(area > 0, area, 1.0), 1.0)
+    return np.where(area > 0, np.where(whole, 1.0, share), 0.0)
+
+
+def find_landmarks(source: str, truth_path: Path) -> Path | None:
+    """The landmark file of a clip: ``NAME.landmarks.csv`` or ``NAME.hands.csv`` beside a video
+    ``NAME.ext`` (or beside its truth ``NAME.truth.csv``), ``landmarks.csv`` inside a frame
+    folder; None if there is none."""
+    src = Path(source)
+    if src.is_dir():
+        found = src / FOLDER_LANDMARKS
+        return found if found.is_file() else None
+    truth = Path(truth_path)
+    stems = [src.with_suffix("")]
+    if truth.name.endswith(".truth.csv"):
+        stems.append(truth.with_name(truth.name[: -len(".truth.csv")]))
+    for stem in stems:
+        for suffix in LANDMARK_SUFFIXES:
+            found = stem.with_name(stem.name + suffix)
+            if found.is_file():
+                return found
+    return None
+
+
+def read_clip(source: str, truth_path: Path, landmarks_path: Path | None = None) -> RealClip:
+    """Read a video file or a frame folder with its truth (and landmarks) into a
+    :class:`RealClip`; a clip that cannot be read or a truth (or landmark file) that does not
+    match it is one line (:class:`~handsim.errors.HandsimError`)."""
+    frames, size, fps, names = _frames(source)
+    truth = read_truth(Path(truth_path))
+    if len(truth) != len(frames):
+        raise HandsimError(f"truth file {truth_path} has {len(truth)} rows but {source} has "
+                           f"{len(frames)} frames: give the truth made for this clip")
+    box = map_boxes(truth.box, size)
+    landmarks = None
+    if landmarks_path is not None:
+        raw = clip_landmarks(Path(landmarks_path), len(frames), names, truth.box)
+        landmarks = map_points(raw, size)
+    src = Path(source)
+    name = src.name if src.is_dir() else src.stem
+    return RealClip(name, str(source), fps, tuple(frames), map_points(truth.centroid, size), box,
+                    truth.visible * share_inside(box), landmarks)
+
+
+def _frames(source: str) -> tuple[list[np.ndarray], tuple[int, int], float, list[str]]:
+    """(fitted frames, source (w, h), fps, image names of a folder or []) of ``source``."""
+    from tracker.live.sources import SourceError, open_source
+
+    path = Path(source)
+    if not (path.is_file() or path.is_dir()):
+        raise HandsimError(f"clip {source} does not exist: give a video file or a folder of "
+                           "images")
+    try:
+        src = open_source(str(path), announce=lambda _: None)
+    except SourceError as exc:
+        raise HandsimError(str(exc)) from None
+    try:
+        frames = [fit_frame(f) for f in src.frames()]
+    except SourceError as exc:
+        raise HandsimError(str(exc)) from None
+    finally:
+        src.close()
+    names = sorted(p.name for p in path.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES) \
+        if path.is_dir() else []
+    return frames, src.size, src.fps, names
+
+
+def clip_landmarks(path: Path, count: int, names: list[str], truth_box: np.ndarray
+                   ) -> np.ndarray:
+    """(count, 21, 2) landmarks [px of the source] of the clip's hand, NaN where not found:
+    a ``file`` key is the frame of that image among ``names``, else the key is the frame
+    number; of several hand identities, the one :func:`matching_hand` picks."""
+    where = {n: k for k, n in enumerate(names)}
+    by_hand: dict[str, np.ndarray] = {}
+    for key, hand, kp in read_landmark_rows(path):
+        frame = where.get(key)
+        if frame is None:
+            try:
+                frame = int(key)
+            except ValueError:
+                raise HandsimError(f"{path}: row {key!r} names no frame of the clip (a frame "
+                                   "number, or an image of its folder)") from None
+        if not 0 <= frame < count:
+            raise HandsimError(f"{path}: frame {key} is outside the clip's {count} frames: "
+                               "give the landmarks made for this clip")
+        by_hand.setdefault(hand, np.full((count, 21, 2), np.nan))[frame] = kp
+    if not by_hand:
+        return np.full((count, 21, 2), np.nan)
+    return by_hand[matching_hand(by_hand, truth_box)]
+
+
+def matching_hand(by_hand: dict[str, np.ndarray], truth_box: np.ndarray) -> str:
+    """The identity whose landmarks' bounds lie nearest the truth ``box`` (median over the
+    frames both have of the summed corner distances, in truth-box widths); the first identity
+    when none shares a frame with the truth."""
+    def mismatch(kp: np.ndarray) -> float:
+        bounds = np.concatenate([np.min(kp, 1), np.max(kp, 1)], 1)
+        truth = np.concatenate([truth_box[:, :2], truth_box[:, :2] + truth_box[:, 2:]], 1)
+        d = np.abs(bounds - truth).sum(1) / truth_box[:, 2]
+        d = d[np.isfinite(d)]
+        return float(np.median(d)) if len(d) else np.inf
+    names = sorted(by_hand)
+    scores = [mismatch(by_hand[n]) for n in names]
+    return names[int(np.argmin(scores))]
