@@ -32,6 +32,7 @@ from handsim.render.lens import Lens
 from handsim.render.shading import cast_shadow, shade8, shade_inside
 from handsim.world.camera import Camera
 from handsim.world.hand_dimensions import FINGER_WIDTHS, FOREARM, FOREARM_WIDTHS, UPPER_ARM
+from handsim.world.lighting import key_over_room
 from handsim.world.rig import HandPose
 from handsim.world.scene import Layout, Scene
 
@@ -73,6 +74,7 @@ class ArmLayer:
         self.width, self.height = scene.camera.width, scene.camera.height
         self.light = scene.light_direction()
         self.shading = sc.lighting.shading
+        self.key = key_over_room(sc.lighting)  # the mixed light's colour over shaded skin
         self.skin_tex = textures.skin_detail(SKIN_TILE, rng, colour=False)
         self.colours = {name: tuple(float(v) for v in skin.region(tone, name)) + (255.0,)
                         for name in ("palm", "back", "forearm", "nail", "tip")}
@@ -190,7 +192,7 @@ class ArmLayer:
                 scale=1 / 128)
         cv2.multiply(light, skin_texture(self.skin_tex, pts[2] - corigin, alpha.shape), dst=light,
                      scale=1 / 128)
-        cv2.multiply(rgb, cv2.cvtColor(light, cv2.COLOR_GRAY2RGB), dst=rgb, scale=1 / 128)
+        cv2.multiply(rgb, skin.shading_rgb(light, self.key), dst=rgb, scale=1 / 128)
         cast_shadow(frame, alpha[hy0:hy1, hx0:hx1], (cx0 + hx0, cy0 + hy0), self.light, L * s)
         if gains is not None:  # premultiplied colour: a per-channel gain commutes with alpha
             cv2.transform(rgb, np.diag(gains).astype(np.float32), dst=rgb)

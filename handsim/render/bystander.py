@@ -21,6 +21,7 @@ from handsim.render import person, skin
 from handsim.render.blur import BLUR_MIN_PX, composite_clipped, motion_blur
 from handsim.render.labels import OTHER_SKIN
 from handsim.world.bystander import plan_walk
+from handsim.world.lighting import key_over_room
 from handsim.world.scenario import Person
 from handsim.world.scene import Scene
 
@@ -160,15 +161,15 @@ def _sprite(scene: Scene, other: Person, face: tuple[float, float], tone: np.nda
     centre) in it [px], the body's reach left and right of the face centre [m]), with ``pad``
     empty columns each side for the smear."""
     h, w = scene.camera.height, scene.camera.width
-    light = scene.light_direction()
+    light, key = scene.light_direction(), key_over_room(scene.scenario.lighting)
     # Drawn centred, in the rows where they stand: walking only dips the body, so no row below
     # the frame's edge is ever needed.
     anchor = (w // 2, int(face[1]))
     label = np.zeros((h, w), np.uint8)
     rgb, alpha = matte(lambda canvas, r: person.draw_torso(
         canvas, label, other, tone, (w / 2, face[1]), s, "short", light, r,
-        skin_value=OTHER_SKIN, arm_value=OTHER_SKIN), (h, w, 3), rng)
-    head = person.draw_head(other, tone, s, light, rng, skin_value=OTHER_SKIN)
+        skin_value=OTHER_SKIN, arm_value=OTHER_SKIN, key=key), (h, w, 3), rng)
+    head = person.draw_head(other, tone, s, light, rng, skin_value=OTHER_SKIN, key=key)
     person.paste_sprite(rgb, label, head, anchor)
     alpha3 = cv2.merge([alpha] * 3)  # the head's coverage over the torso's, as its colour
     ha = head.rgba[..., 3]

@@ -80,7 +80,8 @@ def face_outline(a: float, b: float) -> np.ndarray:
 
 
 def draw_head(person: Person, tone: np.ndarray, s: float, light: np.ndarray,
-              rng: np.random.Generator, skin_value: int = FACE_SKIN) -> Sprite:
+              rng: np.random.Generator, skin_value: int = FACE_SKIN,
+              key: np.ndarray | None = None) -> Sprite:
     """The head at ``s`` px/m: face, ears, eyes, brows, nose shading, mouth, hair, glasses."""
     b = person.face_height_m / 2 * s
     a = b * FACE_HALF_W_RATIO * 2
@@ -120,7 +121,8 @@ def draw_head(person: Person, tone: np.ndarray, s: float, light: np.ndarray,
         fill(rgba, label, at(ellipse_points(0, -1.15 * b, 0.42 * a, 0.3 * b)), hair, CLOTHING)
     _features(rgba, person, tone, a, b, at, rng)
     _structure(rgba, person, tone, a, b, at, rng)
-    rgb = apply_shading(rgba[..., :3], face_alpha, light, sigma=0.45 * a, strength=0.35, scale=2)
+    rgb = apply_shading(rgba[..., :3], face_alpha, light, sigma=0.45 * a, strength=0.35, scale=2,
+                        key=key)
     textures.apply(rgb, textures.fabric(h, w, rng, folds=0.25), label == CLOTHING)
     rgb = cv2.GaussianBlur(rgb, (0, 0), FACE_LENS_SIGMA)  # the lens: drawn edges are soft
     # Skin detail after the lens blur, as on the hand; plus the face's own mid-scale unevenness.
@@ -217,7 +219,7 @@ def _features(rgba, person: Person, tone, a, b, at, rng) -> None:
 def draw_torso(rgb: np.ndarray, label: np.ndarray, person: Person, tone: np.ndarray,
                face: tuple[float, float], s: float, sleeves: str, light: np.ndarray,
                rng: np.random.Generator, skin_value: int = FACE_SKIN,
-               arm_value: int = ARM_SKIN) -> None:
+               arm_value: int = ARM_SKIN, key: np.ndarray | None = None) -> None:
     """Neck, shirt and the user's left arm (image right) into ``rgb`` and ``label``."""
     fx, fy = face
     hgt, wid = rgb.shape[:2]
@@ -260,7 +262,7 @@ def draw_torso(rgb: np.ndarray, label: np.ndarray, person: Person, tone: np.ndar
         _capsule(layer, label, top, elbow, arm_w, shirt * 0.92, CLOTHING)
         _capsule(layer, label, elbow, hand, arm_w * 0.9, shirt * 0.92, CLOTHING)
     shaded = apply_shading(layer[..., :3], layer[..., 3], light, sigma=0.05 * s, strength=0.3,
-                           scale=4)
+                           scale=4, key=key)
     textures.apply(shaded, textures.fabric(hgt, wid, rng, weave=CLOTH_WEAVE))
     composite(rgb, shaded, layer[..., 3])
 

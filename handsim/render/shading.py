@@ -11,6 +11,8 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
+from handsim.render.skin import shading_rgb
+
 #: Edge darkening: an edge pixel keeps this fraction of its brightness (limb darkening).
 EDGE_FLOOR = 0.72
 
@@ -71,11 +73,13 @@ def shade_inside(alpha: np.ndarray, light_dir: np.ndarray, sigma: float, strengt
 
 
 def apply_shading(rgb: np.ndarray, alpha: np.ndarray, light_dir: np.ndarray, sigma: float,
-                  strength: float, scale: int = 1) -> np.ndarray:
-    """``rgb`` times the shading of ``alpha``, as a new array."""
+                  strength: float, scale: int = 1, key: np.ndarray | None = None) -> np.ndarray:
+    """``rgb`` times the shading of ``alpha``, as a new array; ``key``: the key light over the
+    room's (:func:`handsim.world.lighting.key_over_room`), which colours the shading (None:
+    grey)."""
     m8 = shade8(alpha, light_dir, sigma, strength, scale)
-    return cv2.multiply(np.ascontiguousarray(rgb), cv2.cvtColor(m8, cv2.COLOR_GRAY2RGB),
-                        scale=1 / 128)
+    return cv2.multiply(np.ascontiguousarray(rgb), shading_rgb(m8, np.ones(3) if key is None
+                                                              else key), scale=1 / 128)
 
 
 #: Cast shadow of the hand and arm on what lies just behind them (face, body): its darkness,

@@ -40,8 +40,10 @@ def shading_rgb(light8: np.ndarray, key: np.ndarray) -> np.ndarray:
     (128 = 1) under a mixed light: channel c is 1 + (m - 1) ``key[c]`` for shading m, ``key``
     the key light over the room's (:func:`handsim.world.lighting.key_over_room`; all ones: the
     grey map in every channel)."""
-    k = np.asarray(key, np.float32)
+    k = np.asarray(key, np.float64)
     if np.all(k == 1):
         return cv2.cvtColor(light8, cv2.COLOR_GRAY2RGB)
-    m = np.stack([k, 128.0 * (1.0 - k)], axis=1).astype(np.float32)
-    return cv2.transform(light8[..., None], m)
+    level = np.arange(256.0)
+    # One table a channel, on the grey map: half the time of a three-channel table.
+    return cv2.merge([cv2.LUT(light8, np.clip(np.round(128.0 + (level - 128.0) * kc), 0, 255)
+                              .astype(np.uint8)) for kc in k])

@@ -16,6 +16,7 @@ import numpy as np
 from handsim.render import background, bystander, person, textures
 from handsim.render.bystander import paste_label
 from handsim.render.labels import CLOTHING, OTHER_SKIN
+from handsim.world.lighting import key_over_room
 from handsim.world.scene import Scene
 
 #: The skin-coloured object: colours (sRGB) and size [m] at the user's depth.
@@ -32,12 +33,13 @@ class StaticLayers:
         self.tone = tone
         self.height, self.width = scene.camera.height, scene.camera.width
         light = scene.light_direction()
+        self.key = key_over_room(sc.lighting)  # the mixed light's colour over shaded skin
         self.walker: bystander.Walker | None = None
         self.back: np.ndarray | None = None  # with a walker: the room behind them
         self.front: tuple[np.ndarray, np.ndarray] | None = None  # and what stands before them
         self.base, self.base_label = self._static_layers(rng)
-        self.head = (person.draw_head(sc.person, tone, scene.layout.body_scale, light, rng)
-                     if sc.scene.face else None)
+        self.head = (person.draw_head(sc.person, tone, scene.layout.body_scale, light, rng,
+                                      key=self.key) if sc.scene.face else None)
         self.head_at = tuple(int(round(v)) for v in scene.layout.face_px)
         self._head_cache: dict[tuple[int, int], tuple] = {}
 
@@ -70,15 +72,15 @@ class StaticLayers:
         if sc.scene.face:
             person.draw_torso(rgb, label, sc.person, self.tone, lay.face_px, lay.body_scale,
                               "short" if sc.sleeve_fraction < 0.5 else "long",
-                              self.scene.light_direction(), rng)
+                              self.scene.light_direction(), rng, key=self.key)
 
     def _second_person(self, rgb, label, rng) -> None:
         """A colleague further back, beside the user (the paper's Figure 2), standing."""
         other, face, tone, s = bystander.colleague(self.scene, rng)
         person.draw_torso(rgb, label, other, tone, face, s, "short", self.scene.light_direction(),
-                          rng, skin_value=OTHER_SKIN, arm_value=OTHER_SKIN)
+                          rng, skin_value=OTHER_SKIN, arm_value=OTHER_SKIN, key=self.key)
         head = person.draw_head(other, tone, s, self.scene.light_direction(), rng,
-                                skin_value=OTHER_SKIN)
+                                skin_value=OTHER_SKIN, key=self.key)
         person.paste_sprite(rgb, label, head, tuple(int(v) for v in face))
 
     def _skin_object(self, rgb, label, kind, rng) -> None:

@@ -51,7 +51,9 @@ class CameraConfig:
     # Noise std at mid grey [DN] at gain 1 (darker and clipping pixels get less: see
     # handsim.render.sensor), matched to real webcam clips' flat mid-grey blocks as
     # ``handtrack fidelity`` reads them (docs/tuning.md).
-    noise_sigma: float = field(default=0.38, metadata=bounded(0.0, 20.0))
+    # With the sensor's chroma denoising (handsim.render.sensor.CHROMA_KEEP) 0.38 read 0.431 DN
+    # against the real clips' pooled 0.351; 0.35 brings it back to the 0.395 it read before.
+    noise_sigma: float = field(default=0.35, metadata=bounded(0.0, 20.0))
     exposure: float = field(default=0.5, metadata=bounded(0.0, 1.0))  # shutter / frame time
     #: Automatic exposure and white balance (:mod:`handsim.world.exposure`): the exposure
     #: above is the nominal one, lengthened to the frame time and then helped by up to
