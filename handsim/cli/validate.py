@@ -57,8 +57,9 @@ def validate(ns: argparse.Namespace) -> int:
         raise HandsimError(f"--baseline {baseline_path} is the validate.json this run writes; "
                            "copy it out of --out first")
     baseline = store.read_baseline(baseline_path) if baseline_path else None
-    plan = runner.Plan(real, out, tuple(trackers), params, plate)
-    total = sum(2 * len(read_truth(c.truth)) for c in found)
+    seeds = runner.TWIN_SEEDS if ns.twin_seeds is None else ns.twin_seeds
+    plan = runner.Plan(real, out, tuple(trackers), params, plate, seeds)
+    total = sum((1 + seeds) * len(read_truth(c.truth)) for c in found)
     start = time.perf_counter()
     with a.progress(total, f"validate {real.name or real}") as bar, \
             tracker_output_to_stderr():
@@ -129,6 +130,9 @@ def add_parsers(sub) -> None:
                    metavar="CLIP=A:B",
                    help="draw clip CLIP's twin over its own frames A to B (0-based, both "
                    "included), which must hold no hand; repeat per clip")
+    v.add_argument("--twin-seeds", type=a.positive, default=None,
+                   help="seeds each twin renders with; its verdict is the median run's "
+                        "(default 3)")
     v.add_argument("--json", action="store_true",
                    help="end with one JSON line: reproduced, spurious, tau, replay_error_hw, "
                    "pairs")

@@ -3,8 +3,10 @@
 A clip is read fitted to 640x480 with its truth mapped the same way
 (:func:`handsim.eval.twin.clip.read_clip`), its twin made from measurements of the clip only
 (:func:`handsim.eval.twin.make.make_twin`) and written to ``twins/NAME.toml``; the trackers run
-in lockstep on the real frames (as ``handtrack score`` does), then on the twin's, rendered once
-from that file. Each side starts from its own true box at the first frame where the real truth
+in lockstep on the real frames (as ``handtrack score`` does), then on the twin's, rendered from
+that file with TWIN_SEEDS seeds (the room's texture, noise and the like drawn anew): a real clip
+is one draw of its world, and a twin's verdict is its median draw's, each tracker's run with the
+median frames until the first loss. Each side starts from its own true box at the first frame where the real truth
 sees the whole hand, and on target means the tracker's centroid inside that frame's keypoint box
 (real: the truth box, the landmarks' bounds; twin: its 21 keypoints' bounds), on the frames the
 real truth judges. A clip's result is saved as soon as it is done (:mod:`~.store`).
@@ -29,6 +31,8 @@ from handsim.eval.validate.clips import ClipSource, file_stem
 
 #: Digits kept of each frame's replay error [hand widths] in a clip's saved result.
 ERROR_DIGITS = 4
+#: Seeds a twin is rendered with (its own, then the next ones): odd, so a median is one run.
+TWIN_SEEDS = 3
 
 
 @dataclass(frozen=True)
@@ -41,10 +45,11 @@ class Plan:
     trackers: tuple[str, ...]
     params: Mapping[str, dict] = field(default_factory=dict)
     plate_frames: Mapping[str, tuple[int, int]] = field(default_factory=dict)
+    twin_seeds: int = TWIN_SEEDS
 
     def identity(self, name: str) -> dict:
-        return store.identity(self.real, name, self.trackers, self.params,
-                              self.plate_frames.get(name))
+        return {**store.identity(self.real, name, self.trackers, self.params,
+                                 self.plate_frames.get(name)), "twin_seeds": self.twin_seeds}
 
 
 def check_plate_frames(visible: np.ndarray, frames: tuple[int, int] | None, name: str) -> None:
@@ -63,20 +68,27 @@ def check_plate_frames(visible: np.ndarray, frames: tuple[int, int] | None, name
                            "hand in view")
 
 
-def _twin_stream(toml: Path, thumbs: list, centres: list
+def _twin_stream(toml: Path, thumbs: list, centres: list, k: int = 0
                  ) -> Iterator[tuple[np.ndarray, np.ndarray]]:
-    """The twin's frames and keypoint boxes, rendered once from its file; each frame's
-    thumbnail and keypoint centroid kept on the side."""
+    """The twin's frames and keypoint boxes, rendered from its file with its seed plus ``k``;
+    each frame's thumbnail and keypoint centroid kept on the side."""
     from handsim.env import HandTrackingEnv
     from handsim.eval.formats.clip_writer import rollout
-    from handsim.world.scenario import load_scenario
+    from handsim.world.scenario import MAX_SEED, load_scenario
 
     env = HandTrackingEnv(load_scenario(toml))
-    for _, obs, info in rollout(env, env.scenario.seed):
+    for _, obs, info in rollout(env, (env.scenario.seed + k) % (MAX_SEED + 1)):
         kp = np.asarray(info["hand_keypoints"], float)
         centres.append(kp.mean(axis=0))
         thumbs.append(strips.thumbnail(obs))
         yield obs, keypoint_box(kp)
+
+
+def median_run(runs: Sequence[Mapping]) -> Mapping:
+    """Of one tracker's runs on a twin's seeds, the one with the median frames until the first
+    loss (the earliest-listed among equals)."""
+    order = sorted(range(len(runs)), key=lambda i: (runs[i]["tracked"], i))
+    return runs[order[(len(runs) - 1) // 2]]
 
 
 def _side(tracks: Mapping[str, lockstep.Track], boxes: np.ndarray, judged: np.ndarray,
@@ -135,18 +147,21 @@ def run_clip(src: ClipSource, plan: Plan, step: Callable[[], None] | None = None
     real, _ = lockstep.run(zip(clip.frames, clip.box, strict=True), start, plan.trackers,
                            plan.params, f"{src.name} (real)", step)
     seconds["real_trackers"] = time.perf_counter() - t0
-    thumbs: list[bytes] = []
-    centres: list[np.ndarray] = []
-    t0 = time.perf_counter()
-    twin_tracks, twin_boxes = lockstep.run(_twin_stream(toml, thumbs, centres), start,
-                                           plan.trackers, plan.params, f"{toml} (twin)", step)
-    spent = sum(t.seconds for t in twin_tracks.values())
+    t0, spent, seeded = time.perf_counter(), 0.0, []
+    for k in range(plan.twin_seeds):  # the first seed's pictures and centroids are kept
+        thumbs: list[bytes] = []
+        centres: list[np.ndarray] = []
+        tracks, boxes = lockstep.run(_twin_stream(toml, thumbs, centres, k), start,
+                                     plan.trackers, plan.params, f"{toml} (twin)", step)
+        spent += sum(t.seconds for t in tracks.values())
+        if len(boxes) != n:
+            raise RuntimeError(f"{toml} renders {len(boxes)} frames, its clip has {n}")
+        seeded.append((tracks, boxes, thumbs, centres, _side(tracks, boxes, judged, start)))
     seconds["twin_render"] = time.perf_counter() - t0 - spent
     seconds["twin_trackers"] = spent
-    if len(twin_boxes) != n:
-        raise RuntimeError(f"{toml} renders {len(twin_boxes)} frames, its clip has {n}")
+    twin_tracks, twin_boxes, thumbs, centres, _ = seeded[0]
     real_runs = _side(real, clip.box, judged, start)
-    twin_runs = _side(twin_tracks, twin_boxes, judged, start)
+    twin_runs = {t: median_run([s[4][t] for s in seeded]) for t in plan.trackers}
     pairs = [{"clip": src.name, "tracker": t, "frames": n,
               "window": metrics.window(n),
               **{f"real_{k}": v for k, v in real_runs[t].items()},
@@ -217,7 +232,7 @@ def validate(plan: Plan, clips: Sequence[ClipSource], resume: bool = False,
         if saved is not None:
             records.append(saved)
             if progress:
-                progress(2 * saved["frames"])
+                progress((1 + plan.twin_seeds) * saved["frames"])
             continue
         if status:
             status(src.name)

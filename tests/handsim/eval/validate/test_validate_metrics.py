@@ -132,3 +132,14 @@ def test_the_summary_counts_what_the_shares_are_made_of():
     assert s["totals"] == {"real": {"a": 50, "b": 90}, "twin": {"a": 60, "b": 30}}
     empty = m.summary([], [])
     assert empty["tau"] is None and empty["replay_error_hw"] is None
+
+
+def test_a_twins_verdict_is_its_median_seeds_run():
+    from handsim.eval.validate.runner import median_run
+
+    runs = [{"tracked": 40, "lost_at": 45}, {"tracked": 12, "lost_at": 17},
+            {"tracked": 73, "lost_at": None}]
+    assert median_run(runs) is runs[0]
+    assert median_run(runs[:1]) is runs[0]
+    tied = [{"tracked": 5}, {"tracked": 5}, {"tracked": 9}]
+    assert median_run(tied) is tied[1]
