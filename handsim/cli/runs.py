@@ -10,6 +10,7 @@ from pathlib import Path
 from handsim.cli import args as a
 from handsim.errors import HandsimError
 from handsim.eval.formats import outputs, strict_json
+from handsim.world.factors import FACTORS
 
 
 def _suite_over_plate(ns: argparse.Namespace):
@@ -210,8 +211,7 @@ def add_parsers(sub) -> None:
                     "quick/001)")
     st.add_argument("--factor", action="append", required=True,
                     help="NAME=LOW:HIGH:COUNT or NAME=V1,V2,...; twice for a 2-D grid (factors:"
-                    " speed_mps, light, light_change, light_change_s, temperature_k, noise, "
-                    "face_crossing, clutter, skin_tone, sleeve_length)")
+                    f" {', '.join(FACTORS)})")
     a.run_options(st)
     st.set_defaults(func=stress, out="stress")
     for action in st._actions:  # stress writes to ./stress by default, not ./results
