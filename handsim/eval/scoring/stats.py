@@ -57,12 +57,12 @@ def shares(runs: Sequence[Mapping], sequences: Sequence[Mapping], tracker: str
         t_b, f_b = _resampled(tracked, f, rng)
         share = float(tracked.mean(axis=1).sum() / f.sum())
         lo, hi = np.percentile(t_b / f_b, [50 * (1 - LEVEL), 50 * (1 + LEVEL)])
-        out[ty] = [round(share, 4), round(float(lo), 4), round(float(hi), 4)]
+        out[ty] = [round(share, 6), round(float(lo), 4), round(float(hi), 4)]
         totals_t += t_b
         totals_f += f_b
         point_t += tracked.mean(axis=1).sum()
         point_f += f.sum()
     if point_f:
         lo, hi = np.percentile(totals_t / totals_f, [50 * (1 - LEVEL), 50 * (1 + LEVEL)])
-        out["total"] = [round(point_t / point_f, 4), round(float(lo), 4), round(float(hi), 4)]
+        out["total"] = [round(point_t / point_f, 6), round(float(lo), 4), round(float(hi), 4)]
     return out

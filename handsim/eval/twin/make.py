@@ -123,10 +123,14 @@ def make_twin(clip: RealClip, plate_frames: tuple[int, int] | None = None,
             raise HandsimError(f"--plate-frames: no face found in {clip.name}, and a plate needs "
                                "its user's face; leave --plate-frames out to draw the room")
         scene["plate"] = str(write_plate(clip, plate_frames, plate_dir))
-    notes += list(more)
     ours = {"frames": len(clip), "seed": TWIN_SEED, "person": person,
             **({} if sleeve is None else {"sleeve_length": sleeve}),
             "camera": {"fps": float(clip.fps)}, "scene": scene, "motion": motion}
+    if plate_frames is None:  # one round on the twin itself: its own room, skin, noise, shutter
+        tables, more = photometry(clip, face, twin=ours)
+        if "person" in tables:
+            person["skin_rgb"] = tables["person"]["skin_rgb"]
+    notes += list(more)
     return Twin(clip.name, rounded(_merged(tables, ours)), tuple(notes))
 
 

@@ -47,16 +47,14 @@ FACE_SEARCHES, FACE_UNDER_HAND, ROOM_FRAMES = 4, 0.1, 8
 #: A green-magenta cast beyond this [log ratio] is more than a colour temperature: noted. The
 #: light's colour is read where at least NEUTRAL_FRAMES of the frames show near-grey surfaces.
 TINT_NOTE, NEUTRAL_FRAMES = 0.05, 0.5
-#: The simulator's white balance is tabulated over these temperatures [K].
-TEMPERATURES_K = np.arange(2000.0, 10001.0, 50.0)
 
 
 def temperature_for(rgb: np.ndarray, room: rs.Room = rs.DRAWN_ROOM) -> float:
     """The light's temperature [K] under which the drawn ``room`` shows the blue-red balance of
-    the mean colour ``rgb``."""
-    wb = rs.white_gains(TEMPERATURES_K)
-    casts = np.log(wb[:, 2] / wb[:, 0] * room.rgb[2] / room.rgb[0])
-    return rs.invert(float(np.log(rgb[2] / rgb[0])), TEMPERATURES_K, casts)
+    the mean colour ``rgb`` (through the simulator's CAST_TABLE)."""
+    temps, casts = zip(*rs.CAST_TABLE, strict=True)
+    cast = float(np.log(rgb[2] / rgb[0]) - np.log(room.rgb[2] / room.rgb[0]))
+    return rs.invert(cast, temps, casts)
 
 
 def photometry(clip, face_box=None, twin: dict | None = None) -> tuple[dict, list[str]]:
@@ -139,6 +137,9 @@ def _colour(rgb: np.ndarray, room: rs.Room, notes: list[str]) -> float:
     """``lighting.temperature_k`` from the scene's mean colour, with a note on any
     green-magenta cast a temperature cannot make."""
     t = rs.bounded(Lighting, "temperature_k", temperature_for(rgb, room), notes)
+    if t in (rs.CAST_TABLE[0][0], rs.CAST_TABLE[-1][0]):
+        notes.append(f"the light is at least as {'warm' if t < 5500 else 'blue'} as the "
+                     f"{t:.0f} K the drawn room can show")
     made = rs.white_gains(t)[0] * np.asarray(room.rgb)
     tint = float(np.log(rgb[1] / np.sqrt(rgb[0] * rgb[2]))
                  - np.log(made[1] / np.sqrt(made[0] * made[2])))

@@ -21,7 +21,7 @@ BLANK_DN = 8.0
 SCENE_HAND_MARGIN, COLOUR_DN = 0.5, (10, 250)
 #: The light's colour is read on the scene's near-grey pixels (HSV saturation under this), a
 #: coloured wall or backdrop left out; not at all where fewer than GREY_MIN_SHARE are.
-GREY_SATURATION, GREY_MIN_SHARE = 0.35, 0.05
+GREY_SATURATION, GREY_MIN_SHARE = 0.45, 0.05
 #: The person below a face, left out of the room: this many face widths each side of the face
 #: box, from this many face heights above it (hair) down.
 PERSON_SIDE, PERSON_ABOVE = 1.0, 0.5
@@ -69,10 +69,12 @@ def scene_mask(shape: tuple[int, ...], box, face=None) -> np.ndarray:
 
 
 def scene_colour(frame: np.ndarray, box, face=None) -> tuple[float, np.ndarray]:
-    """(mean grey [DN] of the room (:func:`scene_mask`), mean RGB (3,) of its near-grey
-    pixels: neither black nor clipped and saturated under GREY_SATURATION, the surfaces whose
-    colour is the light's; NaN where fewer than GREY_MIN_SHARE of the room are: a coloured
-    backdrop alone does not tell the light's colour)."""
+    """(mean grey [DN] of the room (:func:`scene_mask`), median RGB (3,) of its near-grey
+    pixels (every RATIO_STRIDE-th each way): neither black nor clipped and saturated under
+    GREY_SATURATION, the surfaces whose colour is the light's, the median so that a door or a
+    lamp leaving them as the light's colour changes does not move it; NaN where fewer than
+    GREY_MIN_SHARE of the room are: a coloured backdrop alone does not tell the light's
+    colour)."""
     mask = scene_mask(frame.shape, box, face)
     if not cv2.countNonZero(mask):
         return float("nan"), np.full(3, np.nan)
@@ -82,7 +84,8 @@ def scene_colour(frame: np.ndarray, box, face=None) -> tuple[float, np.ndarray]:
     neutral = cv2.bitwise_and(lit, cv2.inRange(sat, 0, int(255 * GREY_SATURATION)))
     if cv2.countNonZero(neutral) < GREY_MIN_SHARE * cv2.countNonZero(mask):
         return float(level), np.full(3, np.nan)
-    return float(level), np.array(cv2.mean(frame, neutral)[:3])
+    sub = np.s_[::RATIO_STRIDE, ::RATIO_STRIDE]
+    return float(level), np.median(frame[sub][neutral[sub] > 0], axis=0).astype(np.float64)
 
 
 def inner_half(box, shape: tuple[int, ...]) -> tuple[int, int, int, int] | None:

@@ -29,8 +29,6 @@ from handsim.world.settings import CameraConfig, Lighting
 MIN_SLOPE_RISE = 0.02
 #: How the note on a light raised for the hand's sake begins.
 RAISED = "the hand is brighter than the scene's light makes a skin: the light raised"
-#: Temperatures searched for the corrected light colour [K] (the key's bounds).
-TEMPERATURES_K = np.arange(2000.0, 10001.0, 25.0)
 
 
 def under(twin: dict, tables: dict) -> dict:
@@ -68,7 +66,7 @@ def refine(clip, tables: dict, twin: dict, face, notes: list[str]) -> dict:
     out = {k: dict(v) for k, v in tables.items()}
     _light_and_skin(out, real, sim, notes)
     _sensor(out["camera"], real, sim, notes)
-    if real["noise"] == 0 and sim["noise"] and out["lighting"].get("drift"):
+    if real["noise"] == 0 and out["lighting"].get("drift"):
         out["lighting"]["drift"] = 0.0
         notes.append("the clip's still blocks do not change at all (its codec keeps them): the "
                      "twin's light does not wander either (drift 0)")
@@ -139,13 +137,12 @@ def _boxes(box: np.ndarray, visible: np.ndarray) -> list:
 
 
 def _temperature(kelvin: float, real_rgb: np.ndarray, sim_rgb: np.ndarray) -> float:
-    """The temperature whose white balance moves the twin's blue-red balance by what it still
-    lacks against the clip's."""
-    wb = rs.white_gains(TEMPERATURES_K)
-    cast = np.log(wb[:, 2] / wb[:, 0])
-    now = float(np.interp(kelvin, TEMPERATURES_K, cast))
+    """The temperature that moves the twin's blue-red balance by what it still lacks against
+    the clip's, along the simulator's CAST_TABLE."""
+    temps, casts = zip(*rs.CAST_TABLE, strict=True)
+    now = float(np.interp(kelvin, temps, casts))
     wanted = now + float(np.log(real_rgb[2] / real_rgb[0]) - np.log(sim_rgb[2] / sim_rgb[0]))
-    return rs.invert(wanted, TEMPERATURES_K, cast)
+    return rs.invert(wanted, temps, casts)
 
 
 def _exposure(clip, renders, notes: list[str]) -> float | None:

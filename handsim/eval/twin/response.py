@@ -25,39 +25,44 @@ from handsim.world.settings import CameraConfig, Lighting, SceneConfig
 
 #: (gain, scene grey over its grey at gain 1): the drawn room's brightness away from hand and
 #: person at each light gain, clipping as it brightens.
-GAIN_SHAPE = ((0.1, 0.0992), (0.25, 0.2491), (0.5, 0.499), (0.75, 0.7502), (1.0, 1.0),
-              (1.25, 1.2151), (1.5, 1.3269), (2.0, 1.4955))
+GAIN_SHAPE = ((0.1, 0.0994), (0.25, 0.2491), (0.5, 0.4991), (0.75, 0.7501), (1.0, 1.0),
+              (1.25, 1.2152), (1.5, 1.3265), (2.0, 1.4946))
 #: The hand's skin colour (:func:`~handsim.eval.twin.picture.hand_rgb`) over its person's
 #: skin_rgb under neutral light: what shading and the palm's and back's tints make of it.
-HAND_TRANSFER = (1.02, 1.015, 0.974)
+HAND_TRANSFER = (1.029, 1.016, 1.005)
 #: noise_mid [DN] at each noise_sigma (NOISE_SIGMAS) at each JPEG quality (0: none). The
 #: sensor's noise is drawn in steps of 1/8 DN of sigma (handsim.render.sensor.SIGMA_ONE) and
 #: rounds away under about 1.5 steps; blocks noisier than the meter's NOISE_MAX_DN give no
 #: reading, so the last one is held.
 NOISE_SIGMAS = (0.0, 0.1, 0.18, 0.19, 0.3, 0.4, 0.55, 0.7, 1.0, 1.5, 2.0, 3.0, 5.0, 8.0)
 NOISE_TABLE = {
-    0: (0.0, 0.0, 0.171, 0.215, 0.349, 0.428, 0.636, 0.765, 1.019, 1.49, 1.953, 2.873, 4.206,
-        4.206),
-    50: (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.061, 1.329, 2.179, 3.591, 4.939),
-    75: (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.586, 0.666, 0.87, 1.262, 1.692, 2.548, 3.974, 4.483),
-    90: (0.0, 0.0, 0.0, 0.384, 0.461, 0.523, 0.667, 0.779, 0.992, 1.418, 1.842, 2.737, 4.267,
-         4.267)}
+    0: (0.0, 0.0, 0.153, 0.217, 0.342, 0.428, 0.636, 0.765, 1.019, 1.49, 1.952, 2.877, 4.168,
+        4.168),
+    50: (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.061, 1.346, 2.19, 3.644, 4.986),
+    75: (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.586, 0.696, 0.875, 1.253, 1.686, 2.555, 3.916, 4.551),
+    90: (0.0, 0.0, 0.0, 0.384, 0.459, 0.524, 0.667, 0.776, 0.996, 1.406, 1.836, 2.75, 4.263,
+         4.263)}
 #: (JPEG quality, blockiness (:func:`~handsim.eval.twin.picture.blockiness`)); below the last
 #: one, no grid is seen.
-BLOCK_TABLE = ((30, 1.744), (50, 1.514), (70, 1.355), (85, 1.201), (95, 1.072))
+BLOCK_TABLE = ((30, 1.743), (50, 1.513), (70, 1.356), (85, 1.2), (95, 1.071))
 #: Smear width [px] (:func:`~handsim.eval.twin.picture.smear_width`) of a still hand, and its
 #: growth per px of smear [px/px] (hands 120 and 200 px long waving at 0-16 px a frame).
-SMEAR_BASE_PX, SMEAR_PER_PX = 1.663, 0.1846
+SMEAR_BASE_PX, SMEAR_PER_PX = 1.657, 0.1847
 #: (exposure, how much faster the smear widens with speed than at exposure 0, over that at 1):
 #: the smear saturates as it nears a finger's width, so the rate grows less than in proportion
 #: (a hand 240 px long waving at 0-13 px a frame).
-SLOPE_SHAPE = ((0.0, 0.0), (0.2, 0.209), (0.35, 0.418), (0.5, 0.579), (0.7, 0.798),
-               (0.85, 0.918), (1.0, 1.0))
+SLOPE_SHAPE = ((0.0, 0.0), (0.2, 0.208), (0.35, 0.416), (0.5, 0.576), (0.7, 0.795),
+               (0.85, 0.917), (1.0, 1.0))
+#: (lighting.temperature_k [K], the room's cast: the log blue-red ratio of its near-grey pixels
+#: over that at the white point): the white balance's, less where the warmest pixels clip;
+#: above 6500 K the drawn room's near-grey pixels grow no bluer, so none is measured beyond.
+CAST_TABLE = ((2500.0, -0.413), (3000.0, -0.28), (3500.0, -0.18), (4000.0, -0.125),
+              (4800.0, -0.052), (5500.0, 0.0), (6500.0, 0.048))
 #: (lighting.azimuth_deg, light_azimuth read on the drawn face [deg]).
-AZIMUTH_TABLE = ((75.0, 47.8), (80.0, 60.9), (85.0, 79.2), (90.0, 98.2), (95.0, 116.9),
-                 (100.0, 131.5))
+AZIMUTH_TABLE = ((75.0, 47.2), (80.0, 60.4), (85.0, 78.7), (90.0, 97.8), (95.0, 116.4),
+                 (100.0, 131.2))
 #: (scene.clutter, corners per 1000 px away from hand and face); more clutter adds none.
-CLUTTER_TABLE = ((0, 0.671), (2, 0.868), (4, 1.09), (6, 1.154), (12, 1.197))
+CLUTTER_TABLE = ((0, 0.642), (2, 0.863), (4, 1.089), (6, 1.171), (12, 1.206))
 
 
 @dataclass(frozen=True)
@@ -72,7 +77,7 @@ class Room:
 
 
 #: The calibration's room: the medians over its seeds and people.
-DRAWN_ROOM = Room(144.1, (196.7, 200.5, 194.5))
+DRAWN_ROOM = Room(144.4, (196.5, 203.5, 197.5))
 
 
 _SECTIONS = {Lighting: "lighting", CameraConfig: "camera", SceneConfig: "scene"}
@@ -98,10 +103,12 @@ def invert(value: float, xs, ys) -> float:
 
 def noise_row(quality: int) -> np.ndarray:
     """(NOISE_SIGMAS,) the noise_mid each noise_sigma reads at JPEG ``quality`` (0: none),
-    interpolated between the tabulated qualities."""
-    levels = [k for k in NOISE_TABLE if k] if quality else [0]
-    return np.array([np.interp(quality, levels, [NOISE_TABLE[k][i] for k in levels])
-                     for i in range(len(NOISE_SIGMAS))])
+    interpolated between the tabulated qualities and, toward quality 100, no compression's."""
+    if not quality:
+        return np.asarray(NOISE_TABLE[0], np.float64)
+    levels = sorted(k for k in NOISE_TABLE if k)
+    rows = np.array([NOISE_TABLE[k] for k in levels] + [NOISE_TABLE[0]], np.float64)
+    return np.array([np.interp(quality, [*levels, 100], rows[:, i]) for i in range(rows.shape[1])])
 
 
 def white_gains(temperature_k) -> np.ndarray:

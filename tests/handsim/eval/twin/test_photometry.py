@@ -144,10 +144,19 @@ def test_invert_takes_the_top_of_a_flat_run_and_holds_the_ends():
     assert rs.invert(2.0, xs, ys) == 1.0
 
 
-@pytest.mark.parametrize("kelvin", [3000.0, 4800.0, 7500.0])
-def test_temperature_for_inverts_the_simulators_white_balance(kelvin):
-    picture = np.asarray(rs.DRAWN_ROOM.rgb) * rs.white_gains(kelvin)[0]
-    assert ph.temperature_for(picture) == pytest.approx(kelvin, abs=60)
+@pytest.mark.parametrize("kelvin", [3000.0, 4800.0, 6000.0])
+def test_temperature_for_inverts_the_simulators_cast(kelvin):
+    temps, casts = zip(*rs.CAST_TABLE, strict=True)
+    r, g, b = rs.DRAWN_ROOM.rgb
+    picture = np.array([r, g, b * np.exp(np.interp(kelvin, temps, casts))])
+    assert ph.temperature_for(picture) == pytest.approx(kelvin, abs=1.0)
+
+
+def test_noise_rows_run_from_the_coarsest_compression_to_none():
+    assert rs.noise_row(0) == pytest.approx(rs.NOISE_TABLE[0])
+    assert rs.noise_row(75) == pytest.approx(rs.NOISE_TABLE[75])
+    between = 0.2 * np.asarray(rs.NOISE_TABLE[90]) + 0.8 * np.asarray(rs.NOISE_TABLE[0])
+    assert rs.noise_row(98) == pytest.approx(between)
 
 
 def test_exposure_for_recovers_the_shutter_from_widths_against_speeds():
@@ -378,6 +387,13 @@ def _slope_shape():
                  for e, r in rates.items())
 
 
+def _cast_table():
+    casts = {t: np.median([np.log(rgb[2] / rgb[0]) for p, s in CAST
+                           for rgb in [_room(p, s, {"temperature_k": t})[3][1]]])
+             for t, _ in rs.CAST_TABLE}
+    return tuple((t, round(float(c - casts[5500.0]), 3)) for t, c in casts.items())
+
+
 def _azimuth_table():
     from handsim.io.plate import light_azimuth
 
@@ -409,8 +425,8 @@ def _close(measured, stored, rel=0.03, abs_=0.02):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("table", ["gain", "room", "hand", "noise", "block", "smear", "slope",
-                                   "azimuth", "clutter"])
+@pytest.mark.parametrize("table", ["gain", "room", "cast", "hand", "noise", "block", "smear",
+                                   "slope", "azimuth", "clutter"])
 def test_calibration_is_the_simulators(table):
     """The stored responses are what the simulator answers now (a change to its light, sensor,
     blur or room that moves them asks for them to be measured again)."""
@@ -426,7 +442,7 @@ def test_calibration_is_the_simulators(table):
             "hand": (_hand_transfer, rs.HAND_TRANSFER), "noise": (_noise_table, rs.NOISE_TABLE),
             "block": (_block_table, rs.BLOCK_TABLE),
             "smear": (_smear, (rs.SMEAR_BASE_PX, rs.SMEAR_PER_PX)),
-            "slope": (_slope_shape, rs.SLOPE_SHAPE),
+            "slope": (_slope_shape, rs.SLOPE_SHAPE), "cast": (_cast_table, rs.CAST_TABLE),
             "azimuth": (_azimuth_table, rs.AZIMUTH_TABLE),
             "clutter": (_clutter_table, rs.CLUTTER_TABLE)}[table]
         got = measure()
