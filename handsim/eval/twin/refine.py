@@ -104,8 +104,10 @@ def _sensor(camera: dict, real: dict, sim: dict, notes: list[str]) -> None:
     if q:
         quality, grids = zip(*rs.BLOCK_TABLE, strict=True)
         rate = float(np.interp(q, quality[1:], np.diff(grids) / np.diff(quality)))
-        camera["jpeg_quality"] = int(round(min(max(q + (real["block"] - sim["block"]) / rate, 1),
-                                               100)))
+        moved = int(round(min(max(q + (real["block"] - sim["block"]) / rate, 1), 100)))
+        # Above the table's last quality no grid is seen: the same picture as no compression,
+        # without an encode and decode every frame (10 ms at 640x480).
+        camera["jpeg_quality"] = 0 if moved > quality[-1] else moved
     if "noise_sigma" not in camera or real["noise"] is None:
         return
     now = float(np.interp(camera["noise_sigma"], rs.NOISE_SIGMAS, rs.noise_row(q)))
