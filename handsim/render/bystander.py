@@ -101,11 +101,11 @@ class Walker:
         if not self.walk.seen(frame):
             return None
         k = min(frame, len(self.walk.x_m) - 1)
-        at = np.array([self.width / 2 + self.walk.x_m[k] * self.scale,
-                       self.rest_y - self.walk.lift_m[k] * self.scale])
+        x = self.width / 2 + self.walk.x_m[k] * self.scale
+        y = self.rest_y - self.walk.lift_m[k] * self.scale
         if self.lens is not None:
-            at = self.lens.points(at[None])[0]
-        return int(round(at[0])), int(round(at[1]))
+            x, y = self.lens.points(np.array([[x, y]]))[0]
+        return int(round(x)), int(round(y))
 
     def box(self, frame: int) -> tuple[int, int, int, int] | None:
         """The sprite's box (x0, y0, x1, y1) [px] in the frame at ``frame``, clipped; None where

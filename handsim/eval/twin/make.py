@@ -112,9 +112,9 @@ def make_twin(clip: RealClip, plate_frames: tuple[int, int] | None = None,
     else:
         scene["face_box"] = [max(float(v), 0.0) for v in face]
     tables, more = photometry(clip, face)
-    person = _person(clip, face, tables.get("person", {}).get("skin_rgb"), notes)
-    sleeve = surroundings.sleeve_length(clip.frames, clip.landmarks)
     seen = hand_skin(clip)
+    person = _person(clip, face, tables.get("person", {}).get("skin_rgb"), seen, notes)
+    sleeve = surroundings.sleeve_length(clip.frames, clip.landmarks)
     scene.update(surroundings.backdrop(
         clip.frames, clip.box, face,
         None if seen is None else np.divide(person["skin_rgb"], np.maximum(seen, 1.0))))
@@ -187,12 +187,13 @@ def _face(clip: RealClip) -> np.ndarray | None:
     return fit.face_box(found, clip.box[searched], clip.fps / every)
 
 
-def _person(clip: RealClip, face: np.ndarray | None, skin, notes: list[str]) -> dict:
+def _person(clip: RealClip, face: np.ndarray | None, skin, seen, notes: list[str]) -> dict:
     """The person table: the shipped person nearest in skin colour, with the clip's ``skin``
-    (the photometry's, measured under the clip's light; else the hand's or the face's as the
-    camera shows them) and, where a face was found, the shirt below it."""
+    (the photometry's, measured under the clip's light; else ``seen``, the hand's as the camera
+    shows it (:func:`hand_skin`), or the face's) and, where a face was found, the shirt below
+    it."""
     if skin is None:
-        skin = hand_skin(clip)
+        skin = seen
     if skin is None and face is not None:
         px = np.concatenate([_skin_pixels(f, face) for f in _spread(clip.frames)])
         skin = np.median(px, 0) / np.asarray(REGION_TINT["face"]) if len(px) else None

@@ -10,6 +10,7 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
+from handsim.eval.fidelity.colour_overlap import inner_half
 from handsim.io.frame_stats import temporal_noise
 from handsim.world.chromaticity import skin_locus_mask
 from handsim.world.lighting import smoothstep
@@ -86,17 +87,6 @@ def scene_colour(frame: np.ndarray, box, face=None) -> tuple[float, np.ndarray]:
         return float(level), np.full(3, np.nan)
     sub = np.s_[::RATIO_STRIDE, ::RATIO_STRIDE]
     return float(level), np.median(frame[sub][neutral[sub] > 0], axis=0).astype(np.float64)
-
-
-def inner_half(box, shape: tuple[int, ...]) -> tuple[int, int, int, int] | None:
-    """The inner half (by side) of ``box`` clipped to the frame, as (x0, y0, x1, y1): where the
-    meter reads a region's colour; None for no box or one too small."""
-    if box is None or not np.all(np.isfinite(box)) or box[2] < 4 or box[3] < 4:
-        return None
-    x, y, w, h = (float(v) for v in box)
-    x0, y0 = int(max(x + w / 4, 0)), int(max(y + h / 4, 0))
-    x1, y1 = int(min(x + 3 * w / 4, shape[1])), int(min(y + 3 * h / 4, shape[0]))
-    return (x0, y0, x1, y1) if x1 - x0 >= 2 and y1 - y0 >= 2 else None
 
 
 def hand_rgb(frame: np.ndarray, box) -> np.ndarray:

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from handsim.eval.fidelity.colour_overlap import inner_half
 from handsim.eval.twin import picture as pic
 from handsim.eval.twin import response as rs
 
@@ -38,7 +39,7 @@ def smears(greys, box: np.ndarray, centroid: np.ndarray, visible: np.ndarray
             continue
         motion = np.asarray(centroid[k] - centroid[k - 1], np.float64)
         speed = float(np.hypot(*motion))
-        inner = pic.inner_half(box[k], greys[k].shape)
+        inner = inner_half(box[k], greys[k].shape)
         if inner is None or not np.isfinite(speed) or speed == 0 or (
                 BLUR_STILL_PX <= speed < BLUR_SPEEDS[0] or speed > BLUR_SPEEDS[1]):
             continue

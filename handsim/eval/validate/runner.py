@@ -6,10 +6,11 @@ A clip is read fitted to 640x480 with its truth mapped the same way
 in lockstep on the real frames (as ``handtrack score`` does), then on the twin's, rendered from
 that file with TWIN_SEEDS seeds (the room's texture, noise and the like drawn anew): a real clip
 is one draw of its world, and a twin's verdict is its median draw's, each tracker's run with the
-median frames until the first loss. Each side starts from its own true box at the first frame where the real truth
-sees the whole hand, and on target means the tracker's centroid inside that frame's keypoint box
-(real: the truth box, the landmarks' bounds; twin: its 21 keypoints' bounds), on the frames the
-real truth judges. A clip's result is saved as soon as it is done (:mod:`~.store`).
+median frames until the first loss. Each side starts from its own true box at the first frame
+where the real truth sees the whole hand, and on target means the tracker's centroid inside that
+frame's keypoint box (real: the truth box, the landmarks' bounds; twin: its 21 keypoints'
+bounds), on the frames the real truth judges. A clip's result is saved as soon as it is done
+(:mod:`~.store`).
 """
 
 from __future__ import annotations
@@ -68,15 +69,13 @@ def check_plate_frames(visible: np.ndarray, frames: tuple[int, int] | None, name
                            "hand in view")
 
 
-def _twin_stream(toml: Path, thumbs: list, centres: list, k: int = 0
+def _twin_stream(env, thumbs: list, centres: list, k: int = 0
                  ) -> Iterator[tuple[np.ndarray, np.ndarray]]:
-    """The twin's frames and keypoint boxes, rendered from its file with its seed plus ``k``;
-    each frame's thumbnail and keypoint centroid kept on the side."""
-    from handsim.env import HandTrackingEnv
+    """The twin's frames and keypoint boxes, rendered by its ``env`` (made once from its file)
+    with its seed plus ``k``; each frame's thumbnail and keypoint centroid kept on the side."""
     from handsim.eval.formats.clip_writer import rollout
-    from handsim.world.scenario import MAX_SEED, load_scenario
+    from handsim.world.scenario import MAX_SEED
 
-    env = HandTrackingEnv(load_scenario(toml))
     for _, obs, info in rollout(env, (env.scenario.seed + k) % (MAX_SEED + 1)):
         kp = np.asarray(info["hand_keypoints"], float)
         centres.append(kp.mean(axis=0))
@@ -147,11 +146,15 @@ def run_clip(src: ClipSource, plan: Plan, step: Callable[[], None] | None = None
     real, _ = lockstep.run(zip(clip.frames, clip.box, strict=True), start, plan.trackers,
                            plan.params, f"{src.name} (real)", step)
     seconds["real_trackers"] = time.perf_counter() - t0
+    from handsim.env import HandTrackingEnv
+    from handsim.world.scenario import load_scenario
+
     t0, spent, seeded = time.perf_counter(), 0.0, []
+    env = HandTrackingEnv(load_scenario(toml))  # its plate, if any, read once for every seed
     for k in range(plan.twin_seeds):  # the first seed's pictures and centroids are kept
         thumbs: list[bytes] = []
         centres: list[np.ndarray] = []
-        tracks, boxes = lockstep.run(_twin_stream(toml, thumbs, centres, k), start,
+        tracks, boxes = lockstep.run(_twin_stream(env, thumbs, centres, k), start,
                                      plan.trackers, plan.params, f"{toml} (twin)", step)
         spent += sum(t.seconds for t in tracks.values())
         if len(boxes) != n:
