@@ -4,18 +4,18 @@ from __future__ import annotations
 
 import copy
 import functools
-import math
 from typing import Any
 
-import cv2
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
 from handsim import episode
+from handsim.action import check_action, real_array
 from handsim.errors import HandsimError
 from handsim.io.plate import Plate, load_plate
 from handsim.render import ground_truth as gt
+from handsim.render import truth_view
 from handsim.render.renderer import Renderer
 from handsim.world.camera import FRAME_H, FRAME_W
 from handsim.world.sampling import sample_scenario
@@ -80,9 +80,19 @@ class HandTrackingEnv(gym.Env):
     - `scenario_params` (dict, at `reset` only): the episode's scenario as a plain mapping that
       loads back as a scenario file (`handsim.world.scenario.parse_scenario`, or written as
       TOML); for `scenario="random"` the scenario drawn for this episode.
+    In scenarios with the user's other hand (``scene.other_hand`` "still" or "moving"), the
+    same for it, whose truth is drawn in depth order with the target's (each hand's visible
+    pixels are those the other does not cover; a hand behind the other is less visible):
+    - `other_hand_centroid` (float64 (2,), px): centroid of its visible pixels; where none is
+      visible (lowered out of the frame, or wholly behind the target), of its keypoints, so
+      that it is never NaN (`other_hand_visible_fraction` says whether it is seen).
+    - `other_hand_bbox` (int64 (4,)), `other_hand_visible_fraction` (float),
+      `other_hand_keypoints` (float64 (21, 2)) and `other_hand_keypoints_visible` (bool (21,)):
+      as the target's.
     `env.unwrapped.ground_truth()` returns the current frame's hand mask ((480, 640) bool) and
     label image ((480, 640) uint8: 0 background, 1 hand, 2 arm skin, 3 face and neck skin,
-    4 other skin, 5 clothing, hair and objects). All arrays are fresh copies.
+    4 other skin, 5 clothing, hair and objects, 6 the user's other hand), and
+    `other_hand_mask()` the other hand's mask. All arrays are fresh copies.
 
     ## Arguments
     - `scenario`: a shipped name (`quick/001`, `table1/011-3`, `extra/low_light`), a path to a
@@ -156,7 +166,7 @@ class HandTrackingEnv(gym.Env):
         if self._scene.frame >= self._scene.last_frame:
             raise HandsimError(f"the episode ended at frame {self._scene.last_frame}; "
                                "call reset() to start again")
-        point = self._check_action(action)
+        point = check_action(action, FRAME_W, FRAME_H)
         hit = self._contains(point, self.reward)
         self._last_action = point
         before = np.array(self._truth.centroid)
@@ -169,22 +179,9 @@ class HandTrackingEnv(gym.Env):
     def render(self):
         if self.render_mode != "rgb_array" or self._scene is None:
             return None
-        img = self._frame.copy()
-        t = self._truth
-        mask = gt.full_mask(t, img.shape[:2]).astype(np.uint8)
-        contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
-        cv2.drawContours(img, contours, -1, (0, 255, 0), 1, cv2.LINE_AA)
-        if t.visible_fraction > 0:
-            x, y, w, h = t.bbox
-            cv2.rectangle(img, (x, y), (x + w, y + h), (0, 255, 0), 1)
-            cv2.drawMarker(img, tuple(int(round(v)) for v in t.centroid), (0, 255, 0),
-                           cv2.MARKER_CROSS, 14, 2)
-        if self._last_action is not None:
-            cv2.circle(img, tuple(int(round(v)) for v in self._last_action), 6, (255, 40, 40), 2,
-                       cv2.LINE_AA)
-        cv2.putText(img, f"{self.scenario.name} #{self._scene.frame} {self._scene.posture}",
-                    (8, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 0), 1, cv2.LINE_AA)
-        return img
+        return truth_view.overlay(self._frame, self._truth, self._other, self._last_action,
+                                  f"{self.scenario.name} #{self._scene.frame} "
+                                  f"{self._scene.posture}")
 
     def feed(self, frame: np.ndarray, face_box: np.ndarray) -> None:
         """Over a plate: draw the next observation over this camera ``frame`` (fitted to
@@ -207,13 +204,22 @@ class HandTrackingEnv(gym.Env):
     # -- ground truth ---------------------------------------------------------------------------
     def ground_truth(self) -> tuple[np.ndarray, np.ndarray]:
         """(hand mask (H, W) bool, label image (H, W) uint8) of the current frame, fresh copies."""
-        return self.hand_mask(), self._renderer.label_image(self._layer)
+        return self.hand_mask(), self._renderer.label_image(self._layer, self._other_layer)
 
     def hand_mask(self) -> np.ndarray:
         """(H, W) bool hand mask of the current frame (without the label image's cost)."""
         if self._scene is None:
             raise HandsimError("call reset() before ground_truth() or hand_mask()")
         return gt.full_mask(self._truth, self._frame.shape[:2])
+
+    def other_hand_mask(self) -> np.ndarray:
+        """(H, W) bool mask of the user's other hand in the current frame (all False where the
+        scenario has none, ``scene.other_hand = "off"``)."""
+        if self._scene is None:
+            raise HandsimError("call reset() before other_hand_mask()")
+        if self._other is None:
+            return np.zeros(self._frame.shape[:2], bool)
+        return gt.full_mask(self._other, self._frame.shape[:2])
 
     def hand_contains(self, points: np.ndarray, criterion: str = "mask") -> np.ndarray:
         """(N,) bool: which (N, 2) points [px] are on the hand of the current frame.
@@ -226,7 +232,7 @@ class HandTrackingEnv(gym.Env):
         if criterion not in gt.CRITERIA:
             raise HandsimError(f"criterion must be one of {', '.join(gt.CRITERIA)}, got "
                                f"{criterion!r}")
-        pts = _real_array(points, "points")
+        pts = real_array(points, "points")
         if pts.ndim != 2 or pts.shape[1] != 2:
             raise HandsimError(f"points must be an (N, 2) array of (x, y) pixels, got shape "
                                f"{pts.shape}")
@@ -266,7 +272,7 @@ class HandTrackingEnv(gym.Env):
         return self._observe()
 
     def _observe(self) -> np.ndarray:
-        velocity = self._wrist_velocity_px()
+        velocity = self._scene.image_velocity()
         exposure = self._scene.camera_state()[0]  # the auto-exposure lengthens it in dim light
         frame, layer = self._renderer.render(self.np_random, tuple(velocity * exposure),
                                              self._live)
@@ -276,37 +282,17 @@ class HandTrackingEnv(gym.Env):
         self._frame, self._layer = frame, layer
         behind = functools.partial(self._renderer.background_crop, layer.head_offset)
         self._truth = gt.hand_truth(layer, behind, frame.shape[:2])
+        self._other_layer = other = self._renderer.other_truth
+        self._other = None if other is None else gt.hand_truth(other, behind, frame.shape[:2])
         self._hull = None
         return frame.copy()
-
-    def _wrist_velocity_px(self) -> np.ndarray:
-        """Image velocity of the hand over the last frame [px/frame], for motion blur."""
-        scene = self._scene
-        rig = scene.rig
-        v = np.array(rig.palm.velocity) / scene.fps  # [m/frame] in the hand plane
-        return np.array([v[0], -v[1]]) * scene.layout.hand_scale
-
-    def _check_action(self, action) -> np.ndarray:
-        try:
-            point = _real_array(action, "action").reshape(-1)
-        except HandsimError:
-            point = np.array([math.nan])
-        if point.shape != (2,) or not np.all(np.isfinite(point)) or \
-                not (0 <= point[0] <= FRAME_W and 0 <= point[1] <= FRAME_H):
-            raise HandsimError(
-                f"action must be a point (x, y) with 0 <= x <= {FRAME_W} and 0 <= y <= {FRAME_H}"
-                f" (the hand centroid estimate in pixels); got {_plain(action)!r}"
-            )
-        return point
 
     def _info(self, *, on_hand: bool, velocity: np.ndarray) -> dict[str, Any]:
         t = self._truth
         exposure, gain = self._scene.camera_state()
-        return {
+        info = {
             "frame": int(self._scene.frame),
-            "hand_centroid": np.array(t.centroid, dtype=np.float64),
-            "hand_bbox": np.array(t.bbox, dtype=np.int64),
-            "hand_visible_fraction": float(t.visible_fraction),
+            **truth_view.hand_info(t, self._layer, self._frame.shape[:2]),
             "over_face": bool(t.over_face),
             "posture": self._scene.posture,
             "hand_velocity": np.asarray(velocity, dtype=np.float64).copy(),
@@ -314,27 +300,10 @@ class HandTrackingEnv(gym.Env):
             "light_gain": float(self._scene.lighting.gain[self._scene.frame]),
             "camera_exposure": exposure,
             "camera_gain": gain,
-            "hand_keypoints": np.array(self._layer.keypoints, dtype=np.float64),
-            "hand_keypoints_visible": gt.keypoint_visibility(self._layer, self._frame.shape[:2]),
             "scenario": self.scenario.name,
             "type": self.scenario.type,
         }
-
-
-def _real_array(values, name: str) -> np.ndarray:
-    """``values`` as a float64 array if they are real numbers (not strings, complex or bool)."""
-    try:
-        a = np.asarray(values)
-    except (TypeError, ValueError):  # ragged nesting
-        a = np.asarray(None)
-    if a.dtype.kind not in "iuf":
-        raise HandsimError(f"{name} must be real numbers, got {_plain(values)!r}")
-    return a.astype(np.float64)
-
-
-def _plain(values):
-    """``values`` with numpy's numbers as Python's, for a message (``[700.0, 10.0]``)."""
-    try:
-        return np.asarray(values).tolist()
-    except (TypeError, ValueError):  # ragged nesting
-        return values
+        if self._other is not None:  # the other hand's, never NaN (see the class docstring)
+            info.update(truth_view.hand_info(self._other, self._other_layer,
+                                             self._frame.shape[:2], "other_hand_", True))
+        return info

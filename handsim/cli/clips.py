@@ -8,6 +8,7 @@ from pathlib import Path
 from handsim.cli import args as a
 from handsim.errors import HandsimError
 from handsim.eval.formats import outputs
+from handsim.world.scenario import SUITES
 
 
 def render(ns: argparse.Namespace) -> int:
@@ -21,17 +22,22 @@ def render(ns: argparse.Namespace) -> int:
             "--keypoints": ns.keypoints and outputs.output_file("--keypoints", ns.keypoints,
                                                                 (".csv",)),
             "--frames": ns.frames and outputs.empty_folder("--frames", ns.frames)}
+    from handsim.eval.formats.hands_csv import hands_path
     from handsim.world.scenario import load_scenario
 
     scenario = Path(ns.scenario)
     sc = a.over_plate(load_scenario(ns.scenario), ns)
+    if sc.scene.other_hand != "off":  # both hands' landmarks, beside the truth
+        outs["the hands file"] = outputs.output_file("the hands file", hands_path(outs["--truth"]),
+                                                     (".csv",))
     outputs.check_distinct({"SCENARIO": scenario if scenario.is_file() else None,
                             "the plate": sc.scene.plate and Path(sc.scene.plate)}, outs)
     env = HandTrackingEnv(scenario=sc)
     seed = env.scenario.seed if ns.seed is None else ns.seed
     with a.progress(env.scenario.frames, env.scenario.name) as bar:
         summary = render_clip(env, seed, outs["--out"], outs["--truth"], outs["--preview"],
-                              bar.update, outs["--frames"], outs["--masks"], outs["--keypoints"])
+                              bar.update, outs["--frames"], outs["--masks"], outs["--keypoints"],
+                              outs.get("the hands file"))
     wrote = ", ".join(str(p) for p in outs.values() if p is not None)
     print(f"{env.scenario.name} (type {env.scenario.type}, seed {seed}): {summary['frames']} "
           f"frames, hand over the face in {summary['over_face_frames']}; wrote {wrote}")
@@ -53,6 +59,7 @@ def fidelity(ns: argparse.Namespace) -> int:
     from handsim.eval.fidelity import meter as fd
     from handsim.eval.fidelity import sources as fc
     from handsim.eval.fidelity import summary as fr
+    from handsim.eval.fidelity import two_hands as th
     from handsim.eval.formats import strict_json
     from tracker.live.sources import SourceError
 
@@ -70,10 +77,15 @@ def fidelity(ns: argparse.Namespace) -> int:
                                {"--out": out})
     scenarios = [a.over_plate(s, ns) for s in load_suite(ns.suite)[1]]
     sim: dict[str, list[float]] = {}
+    sim_hands = []
     with a.progress(sum(s.frames for s in scenarios), f"fidelity {ns.suite}") as bar:
         for sc in scenarios:
-            for name, values in fd.measure(_counted(fc.sim_stream(sc), bar)).items():
+            hands = th.InfoHands(sc.camera.fps)
+            for name, values in fd.measure(_counted(fc.sim_stream(sc, hands.add), bar)).items():
                 sim.setdefault(name, []).extend(values)
+            sim_hands.append(hands.samples())
+    hand_files = th.real_files(real_dir)
+    two = th.compare(fd.pool(sim_hands), th.measure_files(hand_files)) if hand_files else {}
     real = []
     try:
         for source, truth in clips:
@@ -83,15 +95,22 @@ def fidelity(ns: argparse.Namespace) -> int:
     stats, unmatched = fd.compare(sim, real), fd.one_sided(sim, real)
     if ns.json:
         print(strict_json.dumps({"stats": {k: {f: v[f] for f in ("sim", "real", "ratio", "inside")}
-                                    for k, v in stats.items()}}))
+                                    for k, v in stats.items()},
+                                 **({"two_hands": two} if hand_files else {})}))
     else:
         print(f"suite {ns.suite} against {len(real)} real clips in {real_dir}:\n")
         print(fr.table(stats, unmatched))
+        if hand_files:
+            print(f"\ntwo hands: suite {ns.suite} against {len(hand_files)} real two-hand "
+                  "clips (*.hands.csv):\n")
+            print(fr.two_hand_table(two, [f.name.removesuffix(".hands.csv") for f in hand_files]))
     if out:
         out.mkdir(parents=True, exist_ok=True)
         with outputs.atomic(out / "fidelity.json") as tmp:
             tmp.write_text(strict_json.dumps({"suite": ns.suite, "real": [c for c, _ in clips],
-                                       "stats": stats, "one_sided": unmatched}, indent=1))
+                                       "stats": stats, "one_sided": unmatched,
+                                       "two_hands_real": [str(f) for f in hand_files],
+                                       "two_hands": two}, indent=1))
         with outputs.atomic(out / "fidelity.png") as tmp:
             fr.plot(sim, real, stats, tmp)
         if not ns.json:
@@ -166,7 +185,8 @@ def add_parsers(sub) -> None:
                        "simulated suite and on real clips")
     f.add_argument("--suite", default="quick", help="quick, table1, extra, or a folder of .toml")
     f.add_argument("--real", type=a.opencv_video, required=True,
-                   help="a folder of real clips, each with its truth")
+                   help="a folder of real clips, each with its truth (NAME.hands.csv files "
+                   "there, both hands' landmarks, add the two-hand statistics)")
     a.plate_options(f)
     f.add_argument("--json", action="store_true", help="print one JSON object")
     f.add_argument("--out", default=None, help="also write fidelity.json and fidelity.png here")
@@ -187,5 +207,5 @@ def add_parsers(sub) -> None:
     ps.add_argument("--out", type=a.opencv_output, required=True, help="output image (.png)")
     ps.set_defaults(func=postures)
     ls = sub.add_parser("list", help="list the shipped scenarios")
-    ls.add_argument("--suite", choices=("quick", "table1", "extra"), default=None)
+    ls.add_argument("--suite", choices=SUITES, default=None)
     ls.set_defaults(func=list_scenarios)

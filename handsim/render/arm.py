@@ -61,21 +61,27 @@ class LayerTruth:
     keypoints: np.ndarray  # (21, 2) float64 [px]
     parts: np.ndarray  # (h, w) uint8: the hand part drawn last at each pixel, 0 off the hand
     hand_box: tuple[int, int, int, int] | None = None  # (x0, y0, x1, y1) on label: every HAND
+    hidden: int = 0  # hand pixels taken off ``label`` where a layer in front covers them
 
 
 class ArmLayer:
     """Draws the user's arm and hand for one episode: colours, sleeves and skin detail fixed."""
 
     def __init__(self, scene: Scene, tone: np.ndarray, rng: np.random.Generator,
-                 shirt_rgb: np.ndarray | None = None, lens: Lens | None = None) -> None:
+                 shirt_rgb: np.ndarray | None = None, lens: Lens | None = None,
+                 layout: Layout | None = None, skin_tex: np.ndarray | None = None) -> None:
+        """``layout``: where this arm's shoulder is (default the target's,
+        ``scene.arm_layout``); ``skin_tex``: the skin detail of the user's other arm, shared."""
         sc = scene.scenario
         self.scene = scene
+        self.layout = scene.arm_layout if layout is None else layout
         self.lens = lens  # None: a pinhole
         self.width, self.height = scene.camera.width, scene.camera.height
         self.light = scene.light_direction()
         self.shading = sc.lighting.shading
         self.key = key_over_room(sc.lighting)  # the mixed light's colour over shaded skin
-        self.skin_tex = textures.skin_detail(SKIN_TILE, rng, colour=False)
+        self.skin_tex = textures.skin_detail(SKIN_TILE, rng, colour=False) if skin_tex is None \
+            else skin_tex
         self.colours = {name: tuple(float(v) for v in skin.region(tone, name)) + (255.0,)
                         for name in ("palm", "back", "forearm", "nail", "tip")}
         shirt = sc.person.shirt_rgb if shirt_rgb is None else shirt_rgb
@@ -92,7 +98,7 @@ class ArmLayer:
         pixels keep theirs). Afterwards :attr:`cover` is the (x, y) and alpha of what was
         composited, for effects that apply to the layer only.
         """
-        cam, lay = self.scene.camera, self.scene.layout
+        cam, lay = self.scene.camera, self.layout
         d = lay.hand_depth_m
         s = lay.hand_scale
         L = self.scene.scenario.person.hand_length_m

@@ -29,7 +29,7 @@ def palm_lines(pose: HandPose, camera: Camera, depth_m: float, hand_length_m: fl
                ) -> list[np.ndarray]:
     """The palm's heart, head and life lines [px, frame] for ``pose``."""
     axis = np.array([math.cos(pose.palm_angle), math.sin(pose.palm_angle)])
-    across = np.array([-axis[1], axis[0]])
+    across = pose.handedness * np.array([-axis[1], axis[0]])  # a left hand's thumb: the other side
     local = np.asarray(PALM_LINES)  # (3, 4, 2): along, toward the thumb
     world = pose.wrist + PALM_LEN * hand_length_m * (local[..., :1] * axis
                                                      - local[..., 1:] * across)

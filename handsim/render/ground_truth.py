@@ -59,7 +59,7 @@ def hand_truth(layer: LayerTruth, behind: Callable[[int, int, int, int], np.ndar
         label = label[by0:by1, bx0:bx1]
         ox, oy = ox + bx0, oy + by0
     hand8 = cv2.compare(label, HAND, cv2.CMP_EQ)  # 255 on the hand, as uint8 for cv2
-    total = cv2.countNonZero(hand8)
+    total = cv2.countNonZero(hand8) + layer.hidden  # with what the other hand hides
     h, w = hand8.shape
     X0, Y0, X1, Y1 = max(ox, 0), max(oy, 0), min(ox + w, W), min(oy + h, H)
     crop8 = (hand8[Y0 - oy:Y1 - oy, X0 - ox:X1 - ox] if X1 > X0 and Y1 > Y0

@@ -22,8 +22,9 @@ import numpy as np
 from handsim.io.plate import Plate
 from handsim.render import sensor, skin
 from handsim.render.arm import ArmLayer, LayerTruth
-from handsim.render.labels import FACE_SKIN
+from handsim.render.labels import FACE_SKIN, HAND, OTHER_HAND
 from handsim.render.lens import Lens
+from handsim.render.occlusion import occlude
 from handsim.render.static import StaticLayers
 from handsim.world.scene import Scene
 
@@ -70,10 +71,15 @@ class Renderer:
         self.static = StaticLayers(scene, tone, rng) if plate is None else None
         if self.lens is not None and self.static is not None:
             self.lens.still(self.static)
-        self.arm = ArmLayer(scene, tone, rng, plate.shirt_rgb if own else None, self.lens)
+        shirt = plate.shirt_rgb if own else None
+        self.arm = ArmLayer(scene, tone, rng, shirt, self.lens)
         measured = None if plate is None else plate.noise_sigma  # the plate's own, if read
         sigma = sc.camera.noise_sigma if measured is None else measured
         self.noise = sensor.NoiseTile(sigma, self.height, self.width, rng)
+        self.other_arm = None if scene.other is None else ArmLayer(
+            scene, tone, rng, shirt, self.lens, scene.other_layout, self.arm.skin_tex)
+        self.covers: list = []  # (x, y) and alpha of each layer composited in this frame
+        self.other_truth: LayerTruth | None = None  # the other hand's, in this frame
 
     def render(self, rng: np.random.Generator, blur_px: tuple[float, float],
                live: tuple[np.ndarray, np.ndarray] | None = None
@@ -88,7 +94,7 @@ class Renderer:
         sc = self.scene
         offset = sc.head_offset_px()
         frame = self.static.frame(offset)
-        truth = self._arm(frame, blur_px, offset)
+        truth = self._arms(frame, blur_px, offset)
         cv2.transform(frame, np.diag(sc.picture_gains()).astype(np.float32), dst=frame)
         # Shot noise at a given output level grows as the square root of the gain behind it.
         self.noise.apply(frame, rng, scale=math.sqrt(sc.camera_state()[1]))
@@ -100,20 +106,46 @@ class Renderer:
         k = sc.plate_frame()
         bd.show(k, *(live or (None, None)))
         frame = bd.rgb.copy()
-        truth = self._arm(frame, blur_px, (0, 0), bd.plate.gains[k] if live is None else None)
-        if self.arm.cover is not None:
-            self.noise.apply(frame, rng, self.arm.cover)
+        truth = self._arms(frame, blur_px, (0, 0), bd.plate.gains[k] if live is None else None)
+        for cover in self.covers:
+            self.noise.apply(frame, rng, cover)
             if sc.scenario.camera.jpeg_quality:
-                sensor.jpeg_cover(frame, sc.scenario.camera.jpeg_quality, self.arm.cover)
+                sensor.jpeg_cover(frame, sc.scenario.camera.jpeg_quality, cover)
         return frame, truth
 
-    def _arm(self, frame, blur_px, offset, gains=None) -> LayerTruth:
-        """The arm and hand drawn into ``frame`` (``scene.hand = false``: left out)."""
+    def _arms(self, frame, blur_px, offset, gains=None) -> LayerTruth:
+        """The target's arm and hand drawn into ``frame``, and the other's in depth order
+        (``scene.hand = false``: neither); the target's truth (the other's:
+        :attr:`other_truth`), each without what the layer in front of it hides."""
         sc = self.scene
-        self.arm.cover = None
-        if sc.scenario.scene.hand:
-            return self.arm.draw(frame, sc.pose, blur_px, offset, gains)
-        keypoints = sc.camera.project(sc.pose.keypoints(), sc.layout.hand_depth_m)
+        self.covers, self.other_truth = [], None
+        if not sc.scenario.scene.hand:
+            if sc.other is not None:
+                self.other_truth = self._unseen(sc.other.pose, offset)
+            return self._unseen(sc.pose, offset)
+        if self.other_arm is None:
+            return self._draw(self.arm, frame, sc.pose, blur_px, offset, gains)
+        other_blur = tuple(sc.image_velocity(sc.other) * sc.camera_state()[0])
+        if sc.other_in_front:
+            mine = self._draw(self.arm, frame, sc.pose, blur_px, offset, gains)
+            other = self._draw(self.other_arm, frame, sc.other.pose, other_blur, offset, gains)
+            mine = occlude(mine, other)
+        else:
+            other = self._draw(self.other_arm, frame, sc.other.pose, other_blur, offset, gains)
+            mine = self._draw(self.arm, frame, sc.pose, blur_px, offset, gains)
+            other = occlude(other, mine)
+        self.other_truth = other
+        return mine
+
+    def _draw(self, arm: ArmLayer, frame, pose, blur_px, offset, gains) -> LayerTruth:
+        truth = arm.draw(frame, pose, blur_px, offset, gains)
+        self.covers.append(arm.cover)
+        return truth
+
+    def _unseen(self, pose, offset) -> LayerTruth:
+        """An empty layer with the keypoints where the hand would have been drawn."""
+        sc = self.scene
+        keypoints = sc.camera.project(pose.keypoints(), sc.layout.hand_depth_m)
         if self.lens is not None:
             keypoints = self.lens.points(keypoints)
         empty = np.zeros((1, 1), np.uint8)
@@ -127,16 +159,23 @@ class Renderer:
             return self.backdrop.labels(x0, y0, x1, y1)
         return self.static.labels(head_offset, x0, y0, x1, y1)
 
-    def label_image(self, truth: LayerTruth) -> np.ndarray:
-        """(H, W) uint8 labels of the whole frame (see :mod:`handsim.render.ground_truth`)."""
+    def label_image(self, truth: LayerTruth, other: LayerTruth | None = None) -> np.ndarray:
+        """(H, W) uint8 labels of the whole frame (see :mod:`handsim.render.ground_truth`):
+        the still layers, the target's layer and the ``other`` hand's (its hand as
+        OTHER_HAND), each already cleared where the other covers it."""
         label = self.background_crop(truth.head_offset, 0, 0, self.width, self.height)
-        ox, oy = truth.origin
-        h, w = truth.label.shape
-        X0, Y0 = max(ox, 0), max(oy, 0)
-        X1, Y1 = min(ox + w, self.width), min(oy + h, self.height)
-        if X1 > X0 and Y1 > Y0:
-            src = truth.label[Y0 - oy:Y1 - oy, X0 - ox:X1 - ox]
-            np.copyto(label[Y0:Y1, X0:X1], src, where=src > 0)
+        for layer, hand in ((truth, HAND), (other, OTHER_HAND)):
+            if layer is None:
+                continue
+            ox, oy = layer.origin
+            h, w = layer.label.shape
+            X0, Y0 = max(ox, 0), max(oy, 0)
+            X1, Y1 = min(ox + w, self.width), min(oy + h, self.height)
+            if X1 > X0 and Y1 > Y0:
+                src = layer.label[Y0 - oy:Y1 - oy, X0 - ox:X1 - ox]
+                if hand != HAND:
+                    src = np.where(src == HAND, np.uint8(hand), src)
+                np.copyto(label[Y0:Y1, X0:X1], src, where=src > 0)
         return label
 
 

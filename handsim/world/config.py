@@ -70,7 +70,8 @@ def check_fields(obj: Any) -> None:
     types, ranges and choices of its own fields (nested dataclasses check themselves)."""
     hints = typing.get_type_hints(type(obj))
     for f in dataclasses.fields(obj):
-        if f.init and not dataclasses.is_dataclass(hints[f.name]):
+        if f.init and not dataclasses.is_dataclass(hints[f.name]) \
+                and not dataclasses.is_dataclass(getattr(obj, f.name)):  # an optional table
             _convert(hints[f.name], getattr(obj, f.name), f.metadata, type(obj).__name__, f.name)
 
 

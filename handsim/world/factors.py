@@ -23,6 +23,13 @@ range :func:`sample_scenario` draws from: what a seated webcam user plausibly sh
 | hand_forward_m | m | 0-0.6 | ``scene.hand_forward_m``: the hand before the face |
 | lens_distortion | k1 | -0.14-0.4 | ``camera.distortion``: radial; negative: barrel |
 | bystander_speed_mps | m/s | 0-2 | ``scene.second_person_speed_mps``: they walk |
+| other_hand_gap_hw | hand widths | 0-4 | ``other_motion.gap_hw``: how close the other hand comes |
+| other_hand_in_view | share | 0-1 | ``other_motion.in_view`` (0: no other hand) |
+
+Either of the last two brings the other hand in, moving (``scene.other_hand = "moving"``).
+
+The other hand's factors draw from their own stream in :func:`sample_scenario`, so the one-hand
+factors of a random scenario are the same with or without them.
 """
 
 from __future__ import annotations
@@ -72,6 +79,26 @@ def _skin_tone(data: dict, v: float) -> None:
     person["skin_rgb"] = [int(round(c)) for c in light + (dark - light) * v]
 
 
+def _other_in_view(data: dict, v: float) -> None:
+    scene = _table(data, "scene")
+    if v == 0:  # no other hand: its motion goes too
+        scene["other_hand"] = "off"
+        data.pop("other_motion", None)
+        return
+    if scene.get("other_hand", "off") == "off":
+        scene["other_hand"] = "moving"
+    _table(data, "other_motion")["in_view"] = float(v)
+
+
+def _other_gap(data: dict, v: float) -> None:
+    scene = _table(data, "scene")
+    if scene.get("other_hand", "off") == "still":
+        raise ScenarioError("factor 'other_hand_gap_hw' needs a moving other hand; "
+                            "scene.other_hand is \"still\"")
+    scene["other_hand"] = "moving"
+    _table(data, "other_motion")["gap_hw"] = float(v)
+
+
 def _key(table: str | None, key: str, cast: Callable = float) -> Callable[[dict, float], None]:
     def apply(data: dict, v: float) -> None:
         (data if table is None else _table(data, table))[key] = cast(v)
@@ -106,9 +133,14 @@ FACTORS = {f.name: f for f in (
     Factor("lens_distortion", -0.14, 0.4, (-0.14, 0.0), _key("camera", "distortion")),
     Factor("bystander_speed_mps", 0.0, 2.0, (0.0, 1.2),
            _key("scene", "second_person_speed_mps")),
+    Factor("other_hand_gap_hw", 0.0, 4.0, (0.0, 1.5), _other_gap),
+    Factor("other_hand_in_view", 0.0, 1.0, (0.3, 1.0), _other_in_view),
 )}
-#: Applied in this order: light_change reads the gain that light sets.
+#: Applied in this order: light_change reads the gain that light sets; a share in view of 0
+#: takes away the other hand the gap brings.
 ORDER = tuple(FACTORS)
+#: The other hand's factors, drawn apart from the rest (:func:`sample_factors`).
+OTHER_HAND_FACTORS = ("other_hand_gap_hw", "other_hand_in_view")
 #: Factors that shape the path, which a replayed motion (``motion.kind = "replay"``) gives.
 PATH_FACTORS = ("speed_mps", "face_crossing")
 
@@ -146,11 +178,14 @@ def apply_factors(data: dict, factors: Mapping[str, Any], where: str) -> dict:
 
 
 def sample_factors(rng: np.random.Generator, fixed: Mapping[str, Any] | None = None,
-                   where: str = "factors") -> dict[str, float]:
-    """Every factor drawn from its ``sample`` range (in ORDER), except those ``fixed``."""
+                   where: str = "factors", names: tuple[str, ...] | None = None
+                   ) -> dict[str, float]:
+    """Factors ``names`` (default: all but the other hand's, in ORDER) drawn from their
+    ``sample`` ranges, except those ``fixed``."""
+    names = tuple(n for n in ORDER if n not in OTHER_HAND_FACTORS) if names is None else names
     fixed = {k: check(k, v, where) for k, v in (fixed or {}).items()}
     out = {}
-    for name in ORDER:
+    for name in names:
         drawn = float(rng.uniform(*FACTORS[name].sample))
         out[name] = fixed.get(name, drawn)  # drawn either way: fixing one keeps the others
     return out

@@ -49,3 +49,8 @@ PALM_OUTLINE = np.array([
 ])
 #: The outline point at the index finger's radial corner, where the thumb's web starts.
 INDEX_CORNER = 12
+#: The hand's width as landmarks measure it, index MCP to little MCP [hand lengths] (the unit
+#: "hand widths" of the two-hand plans and statistics).
+KNUCKLE_SPAN = float(np.hypot(*(KNUCKLES[0] - KNUCKLES[3]))) * PALM_LEN
+#: The hand's centre lies this fraction of the hand length from the wrist crease.
+HAND_CENTRE_FROM_WRIST = 0.45

@@ -22,7 +22,7 @@ from handsim.errors import ScenarioError
 from handsim.world.chromaticity import SKIN_LOCUS_G, SKIN_LOCUS_R, chromaticity, in_skin_locus
 from handsim.world.config import bounded, build, check_fields, one_of
 from handsim.world.factors import apply_factors
-from handsim.world.settings import CameraConfig, Lighting, SceneConfig
+from handsim.world.settings import CameraConfig, Lighting, OtherMotion, SceneConfig
 
 #: Peak hand speed of each movement [m/s]. Slow: a hand drifting past the face in 1-3 s, the
 #: paper's slow videos; quick: a sweeping wave or a fast point, as fast in hand widths a frame
@@ -38,7 +38,7 @@ POSTURES = ("open", "spread", "relaxed", "fist", "point", "pinch", "thumb_up")
 MOTIONS = ("across_face", "around_face", "free")
 #: A path given frame by frame (``motion.path``): a twin of a real clip, never drawn at random.
 REPLAY = "replay"
-SUITES = ("quick", "table1", "extra")
+SUITES = ("quick", "table1", "extra", "two_hands")
 #: The largest seed (numpy's legacy seed range, which every seed here keeps to).
 MAX_SEED = 2**31 - 1
 PEOPLE_FILE = "people.toml"
@@ -143,9 +143,14 @@ class Scenario:
     lighting: Lighting = Lighting()
     camera: CameraConfig = CameraConfig()
     scene: SceneConfig = SceneConfig()
+    #: The other hand's motion (``scene.other_hand = "moving"``); unset: its defaults.
+    other_motion: OtherMotion | None = None
 
     def __post_init__(self) -> None:
         check_fields(self)
+        if self.other_motion is not None and self.scene.other_hand != "moving":
+            raise ScenarioError(f"{self.name}: an [other_motion] table needs scene.other_hand = "
+                                f"\"moving\", got {self.scene.other_hand!r}")
         path = self.motion.path
         if path is not None and len(path) < self.frames:
             raise ScenarioError(f"{self.name}: 'motion.path' has {len(path)} points, fewer than "

@@ -17,17 +17,17 @@ from handsim.world import replay, trajectory
 from handsim.world.body import RIGHT_ARM_PIVOT_M, RIGHT_SHOULDER_M
 from handsim.world.camera import Camera, undistort
 from handsim.world.exposure import auto_exposure, white_balance
-from handsim.world.hand_dimensions import FOREARM, UPPER_ARM
+from handsim.world.hand_dimensions import FOREARM, HAND_CENTRE_FROM_WRIST, UPPER_ARM
+from handsim.world.hand_drive import HandDrive
 from handsim.world.lighting import LightingTimeline
+from handsim.world.mirror import mirror_angles, mirror_points, mirrored_layout
+from handsim.world.other_hand import other_hand_drive
 from handsim.world.plate_track import HAND_PER_FACE_BOX, PlateTrack, plate_index, seated_shoulder
-from handsim.world.posture import POSTURES, curl_vector
-from handsim.world.rig import FINGER_HZ, HandPose, Rig
+from handsim.world.rig import FINGER_HZ, HandPose, Rig, unit, within_reach
 from handsim.world.scenario import REPLAY, Scenario
 
 #: Physics sub-steps per frame (240 Hz at 30 fps keeps the finger springs stable).
 SUBSTEPS = 8
-#: The hand's centre lies this fraction of the hand length from the wrist crease.
-HAND_CENTRE_FROM_WRIST = 0.45
 #: Where the user's face sits in the image at rest: fraction of width (jittered) and height.
 FACE_X_FRACTION, FACE_X_JITTER_PX = 0.52, 30.0
 FACE_Y_FRACTION, FACE_Y_JITTER_PX = 0.30, 12.0
@@ -122,37 +122,67 @@ class Scene:
         motion = scenario.motion
         near = MIN_REACH_FACTOR * abs(FOREARM - UPPER_ARM) * L
         far = REACH_FRACTION * (UPPER_ARM + FOREARM) * L
+        mirror = scenario.scene.target == "left"  # the target is the left hand
+        axis = float(self.layout.face_hand_m[0])  # a left arm is a right one mirrored here
+        base = self.layout  # the other arm's, before a replay seats this one
         if motion.kind == REPLAY:
-            wrist, self.roll = replay.wrist_and_roll(motion, n, SUBSTEPS, dt, rng)
+            wrist, roll = replay.wrist_and_roll(motion, n, SUBSTEPS, dt, rng)
             k1 = scenario.camera.distortion  # the path is where the lens shows the wrist
             if k1:
                 wrist = undistort(wrist, k1, self.camera.width, self.camera.height)
             wrist = self.camera.unproject(wrist, self.layout.hand_depth_m)
+            if mirror:  # the rig's own frame: a right arm's
+                wrist, roll = mirror_points(wrist, axis), mirror_angles(roll)
             if scenario.scene.shoulder is None:  # seat the arm where it reaches the path
                 self.layout = _moved_arm(self.layout, replay.reaching_pivot(
-                    wrist, self.layout.pivot_hand_m, near, far, self.roll,
+                    wrist, self.layout.pivot_hand_m, near, far, roll,
                     (UPPER_ARM * L, FOREARM * L)))
         else:
-            centre = self._face_path(n) + trajectory.hand_path(motion, n, dt, rng)
-            self.roll = trajectory.hand_roll(n, dt, rng)
-            wrist = centre - HAND_CENTRE_FROM_WRIST * L * np.stack([np.cos(self.roll),
-                                                                    np.sin(self.roll)], 1)
-        self.wrist_targets = _within_reach(wrist, self.layout.pivot_hand_m, near, far)
-        self.postures = (replay.posture_names(motion.curl) if motion.curl is not None else
-                         trajectory.posture_schedule(motion, scenario.frames, self.fps, rng))
+            face = self._face_path(n)  # the paths go about the face, seen in the mirror
+            centre = (mirror_points(face, axis) if mirror else face) + trajectory.hand_path(
+                motion, n, dt, rng)
+            roll = trajectory.hand_roll(n, dt, rng)
+            wrist = centre - HAND_CENTRE_FROM_WRIST * L * unit(roll)
+        wrist_targets = within_reach(wrist, self.layout.pivot_hand_m, near, far)
+        postures = (replay.posture_names(motion.curl) if motion.curl is not None else
+                    trajectory.posture_schedule(motion, scenario.frames, self.fps, rng))
         self.sway = trajectory.head_sway(scenario.frames, self.fps, rng)
         self.lighting = LightingTimeline(scenario.lighting, scenario.frames, self.fps, rng)
         self.exposure, self.analog_gain, brightness = auto_exposure(
             self.lighting.gain, self.fps, scenario.camera)
         self._picture = brightness[:, None] * white_balance(self.lighting.temperature_k,
                                                             self.fps, scenario.camera)
-        self.rig = Rig(L, self.layout.pivot_hand_m, self.wrist_targets[0], float(self.roll[0]),
-                       self.fps, SUBSTEPS, FINGER_HZ if motion.curl is None else replay.CURL_HZ)
-        self.rig.set_posture_now(self._posture_targets(0))
+        rig = Rig(L, self.layout.pivot_hand_m, wrist_targets[0], float(roll[0]), self.fps,
+                  SUBSTEPS, FINGER_HZ if motion.curl is None else replay.CURL_HZ)
+        self.drive = HandDrive(rig, wrist_targets, roll, postures, motion.curl,
+                               axis if mirror else None)
+        self.arm_layout = mirrored_layout(self.layout, axis) if mirror else self.layout
+        self.other = None  # the other hand's drive, and where its arm is drawn from
+        if scenario.scene.other_hand != "off":
+            self.other, self.other_layout, self._front = self._other_hand(
+                base, (near, far), axis, not mirror, rng)
         self.frame = 0
-        self.posture = self.postures[0][1]
-        self._next_posture = 1
-        self.pose: HandPose = self.rig.pose()
+
+    @property
+    def rig(self) -> Rig:
+        return self.drive.rig
+
+    @property
+    def postures(self) -> list[tuple[int, str]]:
+        return self.drive.postures
+
+    @property
+    def posture(self) -> str:
+        return self.drive.posture
+
+    @property
+    def pose(self) -> HandPose:
+        return self.drive.pose
+
+    @property
+    def other_in_front(self) -> bool:
+        """Whether the other hand is drawn in front of the target in this frame."""
+        return bool(self._front[min(self.frame, self.last_frame) * SUBSTEPS + SUBSTEPS - 1])
 
     @property
     def last_frame(self) -> int:
@@ -161,24 +191,22 @@ class Scene:
     def advance(self) -> None:
         """Move the world on by one frame."""
         self.frame += 1
-        if self.scenario.motion.curl is not None:
-            self.posture = self.postures[self.frame][1]
-            self.rig.set_posture(self._posture_targets(self.frame))
-        elif (self._next_posture < len(self.postures)
-                and self.postures[self._next_posture][0] <= self.frame):
-            self.posture = self.postures[self._next_posture][1]
-            self.rig.set_posture(POSTURES[self.posture].vector())
-            self._next_posture += 1
-        sl = slice(self.frame * SUBSTEPS, (self.frame + 1) * SUBSTEPS)
-        self.rig.step(self.wrist_targets[sl], self.roll[sl])
-        self.pose = self.rig.pose()
+        self.drive.advance(SUBSTEPS)
+        if self.other is not None:
+            self.other.advance(SUBSTEPS)
 
-    def _posture_targets(self, frame: int) -> np.ndarray:
-        """The rig's joint targets at ``frame``: a replay's fitted curls, or the posture's."""
-        curl = self.scenario.motion.curl
-        if curl is not None:
-            return curl_vector(curl[min(frame, len(curl) - 1)])
-        return POSTURES[self.postures[0][1]].vector()
+    def _other_hand(self, base: Layout, reach: tuple[float, float], axis: float, mirrored: bool,
+                    rng: np.random.Generator) -> tuple[HandDrive, Layout, np.ndarray]:
+        """The other hand, planned about the target's centre (:mod:`~.other_hand`)."""
+        L, n = self.scenario.person.hand_length_m, len(self.drive.wrist_targets)
+        wrist, roll = self.drive.wrist_targets, self.drive.roll
+        if self.drive.axis is not None:
+            wrist, roll = mirror_points(wrist, axis), mirror_angles(roll)
+        lap_y = self.camera.unproject(np.array([0.0, self.camera.height]),
+                                      self.layout.hand_depth_m)[1]
+        return other_hand_drive(self.scenario, wrist + HAND_CENTRE_FROM_WRIST * L * unit(roll),
+                                self._face_path(n), lap_y, base, reach, axis, mirrored,
+                                self.fps, SUBSTEPS, rng)
 
     def _face_path(self, n: int) -> np.ndarray:
         """The face centre in the hand plane [m] at each of ``n`` sub-steps: at rest, or where
@@ -193,6 +221,12 @@ class Scene:
         t = np.arange(n) / SUBSTEPS
         track = np.stack([np.interp(t, np.arange(frames), px[:, c]) for c in range(2)], 1)
         return self.camera.unproject(track, self.layout.hand_depth_m)
+
+    def image_velocity(self, drive: HandDrive | None = None) -> np.ndarray:
+        """(2,) image velocity [px/frame] of a hand (default the target) over the last frame,
+        for its motion blur."""
+        v = (self.drive if drive is None else drive).velocity() / self.fps
+        return np.array([v[0], -v[1]]) * self.layout.hand_scale
 
     def plate_frame(self) -> int:
         """The plate frame shown now (0 without a plate)."""
@@ -228,10 +262,3 @@ def _moved_arm(layout: Layout, pivot: np.ndarray) -> Layout:
     """``layout`` with the arm's pivot at ``pivot`` [m] and its shoulder moved with it."""
     return dataclasses.replace(layout, pivot_hand_m=pivot,
                                shoulder_hand_m=layout.shoulder_hand_m + pivot - layout.pivot_hand_m)
-
-
-def _within_reach(points: np.ndarray, pivot: np.ndarray, near: float, far: float) -> np.ndarray:
-    """Points moved radially into the annulus near <= |p - pivot| <= far a two-link arm reaches."""
-    d = points - pivot
-    r = np.maximum(np.hypot(d[:, 0], d[:, 1])[:, None], 1e-9)
-    return pivot + d * (np.clip(r, near, far) / r)

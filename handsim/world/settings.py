@@ -10,6 +10,12 @@ from dataclasses import dataclass, field
 
 from handsim.errors import ScenarioError
 from handsim.world.config import bounded, check_fields, one_of
+from handsim.world.posture import POSTURES
+
+#: ``scene.other_hand``: the other hand left out, held still in view, or moving.
+OTHER_HAND_MODES = ("off", "still", "moving")
+#: ``other_motion.kind``: what the other hand does while raised (see :class:`OtherMotion`).
+OTHER_KINDS = ("cross", "meet", "face", "mixed")
 
 
 @dataclass(frozen=True)
@@ -105,9 +111,44 @@ class SceneConfig:
     shoulder: tuple[float, float] | None = field(default=None, metadata=bounded(-10**4, 10**4))
     plate_skin: bool = True  # the arm is the plate's person's: their skin and shirt
     plate_light_deg: float | None = field(default=None, metadata=bounded(-360, 360))
+    #: The user's other hand (:mod:`handsim.world.other_hand`): not drawn ("off"), held still in
+    #: view, or moving as ``[other_motion]`` says. With ``hand = false`` neither hand is drawn.
+    other_hand: str = field(default="off", metadata=one_of(*OTHER_HAND_MODES))
+    #: Which of the user's hands is the target the truth and the scores follow (the right one
+    #: shows on the image's left); the other is the distractor.
+    target: str = field(default="right", metadata=one_of("right", "left"))
 
     def __post_init__(self) -> None:
         check_fields(self)
         if self.face_box is not None and min(self.face_box[2:]) < 8:
             raise ScenarioError(f"'scene.face_box' is [x, y, w, h] with w and h of at least 8 "
                                 f"px, got {list(self.face_box)}")
+
+
+@dataclass(frozen=True)
+class OtherMotion:
+    """How the user's other hand moves when ``scene.other_hand = "moving"``.
+
+    It rests below the frame (in the lap) and is raised into view for a share ``in_view`` of
+    the clip. Raised, it rests before the chest and now and then: crosses over
+    the target to its far side and back (``cross``); comes to the target, stays with it as it
+    moves and parts (``meet``: a clasp, counting on fingers); or rises before the face beside
+    the target (``face``); ``mixed`` draws one of these each time. ``gap_hw`` is how close the
+    hands' centres come [hand widths] (0: one right over the other); ``front`` the chance that
+    the other hand passes in front of the target rather than behind it.
+    """
+
+    kind: str = field(default="mixed", metadata=one_of(*OTHER_KINDS))
+    in_view: float = field(default=0.8, metadata=bounded(0.0, 1.0))
+    gap_hw: float = field(default=0.3, metadata=bounded(0.0, 4.0))
+    front: float = field(default=0.5, metadata=bounded(0.0, 1.0))
+    posture: str = field(default="relaxed", metadata=one_of(*POSTURES))
+    posture_change: bool = False
+    #: Peak speed of its moves [m/s]; unset: the target's speed band.
+    speed_mps: float | None = field(default=None, metadata=bounded(0.05, 4.0))
+    #: Waits between its moves [s].
+    pause_s: tuple[float, float] = field(default=(0.4, 1.5), metadata=bounded(0.0, 10,
+                                                                               ordered=True))
+
+    def __post_init__(self) -> None:
+        check_fields(self)

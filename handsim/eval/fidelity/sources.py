@@ -6,7 +6,7 @@ same face finder.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import numpy as np
@@ -30,16 +30,20 @@ class FaceFinder:
         return self.found
 
 
-def sim_stream(scenario) -> Iterator[tuple[np.ndarray, object, object]]:
+def sim_stream(scenario, on_info: Callable[[dict], None] | None = None
+               ) -> Iterator[tuple[np.ndarray, object, object]]:
     """(frame, hand box, face box) of a simulated clip, each found as on the real clips: the
     hand box is its 21 keypoints' bounds (a real clip's truth is its landmarks' bounds, a little
-    inside the silhouette), the face is the cascade's (:class:`FaceFinder`)."""
+    inside the silhouette), the face is the cascade's (:class:`FaceFinder`); ``on_info`` gets
+    each frame's env info (for :class:`~handsim.eval.fidelity.two_hands.InfoHands`)."""
     from handsim.env import HandTrackingEnv
     from handsim.eval.formats.clip_writer import rollout
 
     env = HandTrackingEnv(scenario)
     faces = FaceFinder()
     for _, obs, info in rollout(env, env.scenario.seed):
+        if on_info is not None:
+            on_info(info)
         hand = keypoint_box(info["hand_keypoints"]) if info["hand_visible_fraction"] > 0 else None
         yield obs, hand, faces(obs)
 

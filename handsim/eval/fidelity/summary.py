@@ -1,5 +1,6 @@
 """How ``handtrack fidelity`` shows the gap (:mod:`handsim.eval.fidelity.meter` measures it): a
-Markdown table of each statistic beside the real one, and box plots of both sides' samples."""
+Markdown table of each statistic beside the real one (and of the two-hand statistics), and box
+plots of both sides' samples."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from handsim.eval.fidelity.meter import pool
+from handsim.eval.fidelity.two_hands import STATS
 
 
 def table(stats: Mapping[str, Mapping], unmatched: Mapping[str, Mapping] | None = None) -> str:
@@ -25,6 +27,28 @@ def table(stats: Mapping[str, Mapping], unmatched: Mapping[str, Mapping] | None 
         if unmatched and unmatched[side]:
             lines.append(f"not in the {other} ({side} only, not compared): " + ", ".join(
                 f"{name} {v:.4g}" for name, v in unmatched[side].items()))
+    return "\n".join(lines)
+
+
+def two_hand_table(stats: Mapping[str, Mapping], clips: list[str]) -> str:
+    """The two-hand statistics (:mod:`~handsim.eval.fidelity.two_hands`) as a Markdown table:
+    each real clip's value, their span and the simulated value inside it or not ("-" where the
+    simulated clips show no two hands)."""
+    def num(v) -> str:
+        return "-" if v is None else f"{v:.4g}"
+
+    lines = ["| statistic | unit | sim | real | real range | inside | "
+             + " | ".join(clips) + " | samples sim / real |",
+             "|---|---|---:|---:|---|---|" + "---:|" * len(clips) + "---:|"]
+    for name, v in stats.items():
+        inside = "-" if v["inside"] is None else ("yes" if v["inside"] else "NO")
+        lines.append(f"| {name} | {STATS[name]} | {num(v['sim'])} | {num(v['real'])} | "
+                     f"{num(v['low'])} - {num(v['high'])} | {inside} | "
+                     + " | ".join(num(c) for c in v["by_clip"])
+                     + f" | {v['n_sim']} / {v['n_real']} |")
+    judged = [v["inside"] for v in stats.values() if v["inside"] is not None]
+    lines.append(f"\n{sum(judged)} of {len(judged)} two-hand statistics inside the real range"
+                 if judged else "\nno simulated clip shows both hands: nothing compared")
     return "\n".join(lines)
 
 

@@ -12,6 +12,7 @@ import cv2
 import numpy as np
 
 from handsim.errors import HandsimError
+from handsim.eval.formats.hands_csv import HANDS_HEADER, hands_rows
 from handsim.eval.formats.masks import MaskWriter
 from handsim.eval.formats.outputs import atomic
 from handsim.eval.formats.truth_csv import KEYPOINT_HEADER, TRUTH_HEADER, keypoint_row, truth_row
@@ -70,14 +71,17 @@ def rollout(env, seed: int) -> Iterator[tuple[int, np.ndarray, dict]]:
 
 def render_clip(env, seed: int, out: Path, truth: Path, preview: Path | None,
                 progress: Callable[[int], None] | None = None, frames_dir: Path | None = None,
-                masks: Path | None = None, keypoints: Path | None = None) -> dict:
+                masks: Path | None = None, keypoints: Path | None = None,
+                hands: Path | None = None) -> dict:
     """Roll ``env`` through its scenario, writing video, truth CSV and optional contact sheet.
 
     ``frames_dir`` (a new or empty folder) also receives every frame as a lossless PNG
     (``000000.png`` ...) and ``masks`` the hand masks
     (:class:`handsim.eval.formats.masks.MaskWriter`, streamed), for exact scoring; ``keypoints``
     the 21 hand keypoints per frame (CSV, see
-    :data:`~handsim.eval.formats.truth_csv.KEYPOINT_HEADER`), for pose estimators. Every output is
+    :data:`~handsim.eval.formats.truth_csv.KEYPOINT_HEADER`), for pose estimators; ``hands``
+    both hands' landmarks (:mod:`~handsim.eval.formats.hands_csv`) in a scenario with the
+    other hand, whose masks then also go into ``masks`` (its ``other`` array). Every output is
     written under a temporary name and renamed into place once the whole clip is rendered: an
     interrupted render leaves no output at all. The frames are :func:`rollout`'s. A name OpenCV
     cannot take (:mod:`handsim.io.opencv_paths`) is refused before anything is written.
@@ -95,11 +99,14 @@ def render_clip(env, seed: int, out: Path, truth: Path, preview: Path | None,
         tmp_frames = stack.enter_context(atomic(frames_dir)) if frames_dir else None
         tmp_masks = stack.enter_context(atomic(masks)) if masks else None
         tmp_kp = stack.enter_context(atomic(keypoints)) if keypoints else None
+        two = scenario.scene.other_hand != "off"
+        tmp_hands = stack.enter_context(atomic(hands)) if hands and two else None
         rows = _csv(stack, tmp_truth, TRUTH_HEADER)
         kp_rows = _csv(stack, tmp_kp, KEYPOINT_HEADER) if tmp_kp else None
+        hand_rows = _csv(stack, tmp_hands, HANDS_HEADER) if tmp_hands else None
         if tmp_frames is not None:
             tmp_frames.mkdir()
-        mask_writer = MaskWriter(tmp_masks, scenario.frames, (h, w)) if masks else None
+        mask_writer = MaskWriter(tmp_masks, scenario.frames, (h, w), two) if masks else None
         writer = open_video(tmp_out, scenario.camera.fps, (w, h))
         try:
             for frame, obs, info in rollout(env, seed):
@@ -108,10 +115,13 @@ def render_clip(env, seed: int, out: Path, truth: Path, preview: Path | None,
                 if tmp_frames is not None:
                     cv2.imwrite(opencv_name("frame", tmp_frames / f"{frame:06d}.png"), bgr)
                 if mask_writer is not None:
-                    mask_writer.write(env.unwrapped.hand_mask())
+                    mask_writer.write(env.unwrapped.hand_mask(),
+                                      env.unwrapped.other_hand_mask() if two else None)
                 rows.writerow(truth_row(frame, info))
                 if kp_rows:
                     kp_rows.writerow(keypoint_row(frame, info))
+                if hand_rows:
+                    hand_rows.writerows(hands_rows(frame, info, scenario.scene.target))
                 over_face += info["over_face"]
                 if frame in shown:
                     picked.append((frame, obs))

@@ -1,13 +1,16 @@
 """Hand-mask files: the exact per-frame masks ``handtrack render --masks`` writes for scoring.
 
-(N, H, W) bool masks, bit-packed along x and compressed (``.npz`` with ``bits`` and ``shape``):
-a 640x480 mask is 38 kB packed. :class:`MaskWriter` streams them to disk frame by frame (a long
-clip never sits in memory); reading keeps them packed and looks up one pixel at a time.
+(N, H, W) bool masks, bit-packed along x and compressed (``.npz`` with ``bits`` and ``shape``,
+and ``other``, the user's other hand, in clips that show it): a 640x480 mask is 38 kB packed.
+:class:`MaskWriter` streams them to disk frame by frame (a long clip never sits in memory);
+reading keeps them packed and looks up one pixel at a time.
 """
 
 from __future__ import annotations
 
 import io
+import shutil
+import tempfile
 import zipfile
 from pathlib import Path
 
@@ -33,20 +36,27 @@ class MaskWriter:
     callers write it under a temporary name and keep it only then.
     """
 
-    def __init__(self, path: Path, n: int, shape: tuple[int, int]) -> None:
+    def __init__(self, path: Path, n: int, shape: tuple[int, int], other: bool = False) -> None:
         self.n, self.shape, self.written = n, tuple(shape), 0
         self._zip = zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED)
+        self._header = {"descr": "|u1", "fortran_order": False,
+                        "shape": (n, shape[0], (shape[1] + 7) // 8)}
         self._bits = self._zip.open(_member("bits.npy"), "w", force_zip64=True)
-        header = {"descr": "|u1", "fortran_order": False,
-                  "shape": (n, shape[0], (shape[1] + 7) // 8)}
-        np.lib.format.write_array_header_1_0(self._bits, header)
+        np.lib.format.write_array_header_1_0(self._bits, self._header)
+        # A zip takes one member at a time: the other hand's bits wait in a temporary file.
+        self._other = tempfile.TemporaryFile() if other else None
 
-    def write(self, mask: np.ndarray) -> None:
+    def write(self, mask: np.ndarray, other: np.ndarray | None = None) -> None:
+        """Add the next frame's hand mask (and the other hand's, if the file holds them)."""
         mask = np.asarray(mask, bool)
         if mask.shape != self.shape or self.written >= self.n:
             raise ValueError(f"mask {self.written}: expected at most {self.n} masks of "
                              f"{self.shape}, got {mask.shape}")
+        if (other is None) != (self._other is None):
+            raise ValueError("give the other hand's mask with every mask, and only then")
         self._bits.write(np.packbits(mask, axis=-1).tobytes())
+        if other is not None:
+            self._other.write(np.packbits(np.asarray(other, bool), axis=-1).tobytes())
         self.written += 1
 
     @property
@@ -57,9 +67,16 @@ class MaskWriter:
         """Finish the file (an incomplete one lacks ``shape`` and will not load)."""
         self._bits.close()
         if self.complete:
+            if self._other is not None:
+                self._other.seek(0)
+                with self._zip.open(_member("other.npy"), "w", force_zip64=True) as member:
+                    np.lib.format.write_array_header_1_0(member, self._header)
+                    shutil.copyfileobj(self._other, member)
             buf = io.BytesIO()
             np.save(buf, np.array((self.n, *self.shape)))
             self._zip.writestr(_member("shape.npy"), buf.getvalue())
+        if self._other is not None:
+            self._other.close()
         self._zip.close()
 
 
@@ -76,9 +93,11 @@ class PackedMasks:
     """Masks as saved, bit-packed along x: one pixel is looked up without unpacking them all
     (a 1000-frame clip would unpack to 300 MB)."""
 
-    def __init__(self, bits: np.ndarray, shape: tuple[int, int, int]) -> None:
+    def __init__(self, bits: np.ndarray, shape: tuple[int, int, int],
+                 other: PackedMasks | None = None) -> None:
         self.bits = bits
         self.shape = shape
+        self.other = other  # the user's other hand's masks, in clips that show it
         self._hull_frame: int | None = None
         self._hull: np.ndarray | None = None
 
@@ -120,14 +139,16 @@ def load_masks(path: Path) -> PackedMasks:
         with np.load(path, allow_pickle=False) as data:
             bits = data["bits"]
             shape = tuple(int(v) for v in data["shape"])
+            other = data["other"] if "other" in data.files else None
     except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
         raise HandsimError(f"cannot read masks {path}: write them with handtrack render "
                            "--masks") from None
-    if len(shape) != 3 or bits.dtype != np.uint8 or bits.shape != (shape[0], shape[1],
-                                                                     (shape[2] + 7) // 8):
+    packed = (shape[0], shape[1], (shape[2] + 7) // 8) if len(shape) == 3 else None
+    if packed is None or any(b is not None and (b.dtype != np.uint8 or b.shape != packed)
+                             for b in (bits, other)):
         raise HandsimError(f"masks {path} are inconsistent (bits {bits.shape}, shape {shape}); "
                            "write them again with handtrack render --masks")
-    return PackedMasks(bits, shape)
+    return PackedMasks(bits, shape, None if other is None else PackedMasks(other, shape))
 
 
 #: [px] how far a mask's box may lie from the truth's box of its frame: both are the same hand

@@ -141,7 +141,8 @@ def test_the_drawn_forearm_is_the_foreshortened_one(short):
     lay, L = scene.layout, scene.scenario.person.hand_length_m
     reach = {}
     for forward in (0.1, 0.45):
-        scene.layout = dataclasses.replace(lay, body_depth_m=lay.hand_depth_m + forward)
+        scene.layout = arm.layout = dataclasses.replace(lay, body_depth_m=lay.hand_depth_m
+                                                        + forward)
         truth = arm.draw(np.zeros((480, 640, 3), np.uint8), scene.pose, (0.0, 0.0), (0, 0))
         skin = np.argwhere(truth.label == ARM_SKIN)[:, ::-1] + truth.origin
         reach[forward] = np.hypot(*(skin - truth.keypoints[0]).T).max()
