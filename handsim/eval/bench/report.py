@@ -2,10 +2,11 @@
 
 The page shows where each tracker lost the hand (a grid of sequences x trackers linking to each
 loss's strip and looping clip, drawn by :mod:`~handsim.eval.bench.failure_strips`), Table 2 as
-the bench prints it, per-tracker precision, the failed runs with their one-line reason, and the
-bench's plots. It needs nothing else: no network, images inline as ``data:`` URIs, no
-timestamps (two reports of the same results are the same bytes, ``ms_per_frame`` aside), and at
-most MAX_BYTES: past that, strips are left out, the page says how many and where they are.
+the bench prints it, per-tracker precision, the crossings of the hands (where the suite's hands
+cross), the failed runs with their one-line reason, and the bench's plots. It needs nothing
+else: no network, images inline as ``data:`` URIs, no timestamps (two reports of the same
+results are the same bytes, ``ms_per_frame`` aside), and at most MAX_BYTES: past that, strips
+are left out, the page says how many and where they are.
 Sections are pure functions of a results dict (every string from it escaped) and a folder, so
 other commands build their own pages from the same parts.
 """
@@ -154,6 +155,13 @@ def failed(results: Mapping) -> str:
             f"<th>at frame</th><th>why</th></tr>{rows}</table>")
 
 
+def crossings(results: Mapping) -> list[str]:
+    """The crossings section (:func:`~handsim.eval.bench.tables.crossing_table`) as a list of
+    one, or none where the suite's hands never cross."""
+    table = tables.crossing_table(results)
+    return [f"<h2 id='crossings'>Crossings of the hands</h2>{markdown(table)}"] if table else []
+
+
 def plots(folder: Path, names: Sequence[str]) -> str:
     """The PNG plots the command wrote beside its results, inline."""
     out = []
@@ -196,9 +204,9 @@ def _with_losses(title: str, lead: str, before: Sequence[str], after: Sequence[s
 def bench_page(results: Mapping, folder: Path) -> str:
     """The report of ``handtrack bench``: its results and the pictures beside them."""
     before = [overview(results)]
-    after = [f"<h2>Table 2</h2>{markdown(tables.table2(results))}",
+    after = [f"<h2>Table 2</h2>{markdown(tables.table2(results, crossings=False))}",
              plots(folder, [res.TABLE2_PNG]), precision(results),
-             plots(folder, [res.PRECISION_PNG]), failed(results)]
+             plots(folder, [res.PRECISION_PNG]), *crossings(results), failed(results)]
     return _with_losses(f"handtrack bench: {results['suite']}", summary(results), before,
                         after, results, folder)
 
@@ -219,7 +227,8 @@ def stress_page(results: Mapping, doc: Mapping, text: str, folder: Path, png: st
     before = [f"<h2>Breaking points</h2><pre>{e(text)}</pre>", plots(folder, [png]), table,
               overview(results)]
     return _with_losses(f"handtrack stress: {doc['base']}", summary(results), before,
-                        [precision(results), failed(results)], results, folder)
+                        [precision(results), *crossings(results), failed(results)], results,
+                        folder)
 
 
 def write(path: Path, text: str) -> Path:

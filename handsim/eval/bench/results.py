@@ -14,6 +14,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from handsim.errors import HandsimError
+from handsim.eval.scoring.score import CROSSING_KEYS
 
 SCHEMA_VERSION = 3
 RESULTS = "results.json"
@@ -104,8 +105,25 @@ def validate(path: Path, data: Mapping) -> list[dict]:
         if not plausible:
             raise _fail(path, f"{where} ({name} / {r['tracker']}) has impossible values: "
                               f"frames {n}, start {start}, tracked {tracked}, judged {judged}")
+        why = _crossings_wrong(r)
+        if why:
+            raise _fail(path, f"{where} ({name} / {r['tracker']}) {why}")
         out.append(dict(r))
     return out
+
+
+def _crossings_wrong(r: Mapping) -> str | None:
+    """Why a run's crossing counts (:data:`CROSSING_KEYS`: all or none, whole numbers with held
+    <= met <= crossings) cannot be a real run's, or None."""
+    got = [r.get(k) for k in CROSSING_KEYS]
+    if all(v is None for v in got):
+        return None
+    if not all(isinstance(v, int) and not isinstance(v, bool) for v in got):
+        return f"has crossing counts {got}, not three whole numbers"
+    crossings, met, held = got
+    if not 0 <= held <= met <= crossings:
+        return f"has impossible crossing counts: {crossings} crossings, {met} met, {held} held"
+    return None
 
 
 def previous_runs(path: Path, run: Mapping, resume: bool, force: bool) -> list[dict]:

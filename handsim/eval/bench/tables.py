@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from handsim.eval.bench import paper
-from handsim.eval.scoring import score
+from handsim.eval.scoring import crossings, score
 
 
 def _pct(num: float, den: float) -> str:
@@ -31,9 +31,10 @@ def _seeds(results: Mapping) -> int:
     return max((len(s.get("seeds", [None])) for s in results["sequences"]), default=1)
 
 
-def table2(results: Mapping) -> str:
+def table2(results: Mapping, crossings: bool = True) -> str:
     """Markdown table in Table 2's layout: trackers x types, total, % of frames, ms/frame;
-    then each type's share with its 95 % interval beside the paper's."""
+    then each type's share with its 95 % interval beside the paper's; then, with
+    ``crossings`` and where the suite's hands cross, :func:`crossing_table`."""
     types = list(results["frames_by_type"])
     frames = results["frames_by_type"]
     total_frames = sum(frames.values())
@@ -80,6 +81,34 @@ def table2(results: Mapping) -> str:
                     outside = " *"
             cells.append(f"{_interval(iv.get(ty))} / {theirs}{outside}")
         lines.append(f"| {t} | " + " | ".join(cells) + " |")
+    more = crossing_table(results) if crossings else ""
+    return "\n".join(lines) + (f"\n\n{more}" if more else "")
+
+
+def crossing_counts(runs: Sequence[Mapping], name: str) -> tuple[int, int, int] | None:
+    """Judged crossings, met on the target and held, summed over the runs of ``name``
+    (:mod:`handsim.eval.scoring.crossings`); None when none of its sequences has one."""
+    mine = [r for r in runs if r["tracker"] == name and "crossings" in r]
+    if not mine:
+        return None
+    return tuple(sum(r[k] for r in mine) for k in score.CROSSING_KEYS)
+
+
+def crossing_table(results: Mapping) -> str:
+    """Markdown: per tracker, the share of the crossings it met on the target after which it
+    is still on the target CROSSING_LAG frames later; "" when the suite's hands never cross."""
+    rows = [(t, crossing_counts(results["runs"], t)) for t in results["trackers"]]
+    if all(c is None for _, c in rows):
+        return ""
+    lines = [f"Crossings (the hands' boxes begin to overlap; {results.get('criterion', 'mask')} "
+             "criterion): of those a tracker met on the target, the share after which it is "
+             f"still on the target {crossings.CROSSING_LAG} frames later (or when the target is "
+             "next seen); a crossing whose clip ends first is not judged.", "",
+             "| tracker | crossings | met on the target | held | % held |",
+             "|---|---:|---:|---:|---:|"]
+    for t, c in rows:
+        judged, met, held = c or (0, 0, 0)
+        lines.append(f"| {t} | {judged} | {met} | {held} | {_pct(held, met)} |")
     return "\n".join(lines)
 
 

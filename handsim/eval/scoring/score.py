@@ -15,6 +15,12 @@ hand), so the mean centre error stays finite and a tracker that answers nothing 
 A failed run (a user's tracker that raised or broke the protocol) counts as having answered
 nothing at all: tracked 0, on the hand 0, precision 0 at every threshold, centre error the
 diagonal.
+
+Where the sequence has the user's other hand and the hands cross
+(:mod:`~handsim.eval.scoring.crossings`), a run also says how many crossings were judged
+(``crossings``), how many the tracker met on the target (``crossings_met``) and how many of
+those it held (``crossings_held``); a failed run met them all and held none. A sequence without
+a crossing adds none of these keys.
 """
 
 from __future__ import annotations
@@ -23,6 +29,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from handsim.eval.scoring import crossings
 from handsim.world.camera import FRAME_H, FRAME_W
 
 #: OTB's precision threshold [px], and the thresholds of the stored precision curve.
@@ -37,6 +44,8 @@ LIGHT_CHANGE, LIGHT_BLOCK = 0.05, 6
 #: precision, do not).
 CRITERION_KEYS = ("tracked_frames", "judged_frames", "on_hand_fraction", "lost_at",
                   "lost_cause")
+#: The crossing counts of a run (they depend on the criterion too), where its sequence has any.
+CROSSING_KEYS = ("crossings", "crossings_met", "crossings_held")
 
 
 def start_frame(visible: np.ndarray) -> int | None:
@@ -138,14 +147,17 @@ def score_run(*, start: int, centroids: np.ndarray, on_hand: np.ndarray, lost: n
               truth_centroids: np.ndarray, visible: np.ndarray, over_face: np.ndarray,
               speed: np.ndarray, posture: Sequence[str], light: np.ndarray,
               seconds: float, frame_size: tuple[int, int] = (FRAME_W, FRAME_H),
-              failed_at: int | None = None) -> dict:
+              failed_at: int | None = None, hand_boxes: np.ndarray | None = None,
+              other_boxes: np.ndarray | None = None) -> dict:
     """All per-run metrics of one tracker on one sequence (arrays indexed by frame).
 
     Rates (on-hand fraction, precision, centre error) are over the judged frames from the
     start; a frame without an answer is a miss in each (its error :func:`miss_error` of the
     (width, height) ``frame_size`` [px]). A run that failed at frame ``failed_at`` answered
     nothing: it scores 0 in every metric, its centre error the miss error, and it is lost
-    there (cause ``failed``).
+    there (cause ``failed``). ``hand_boxes`` and ``other_boxes`` (N, 4) are the target's and
+    the other hand's (x, y, w, h) boxes, zeros where not seen: with them, the crossing counts
+    (:func:`crossing_counts`) where the hands cross.
     """
     judged = judged_frames(visible, truth_centroids)
     judged[start] = True
@@ -159,7 +171,7 @@ def score_run(*, start: int, centroids: np.ndarray, on_hand: np.ndarray, lost: n
     n = len(on_hand)
     errors = judged_errors(centroids, truth_centroids, answers, judged, frame_size)[start:]
     updates = max(n - start - 1, 1)
-    return {
+    run = {
         "frames": n,
         "start": start,
         "tracked_frames": length,
@@ -173,3 +185,22 @@ def score_run(*, start: int, centroids: np.ndarray, on_hand: np.ndarray, lost: n
         "lost_cause": "failed" if failed_at is not None else None if lost_at is None else
         loss_cause(lost_at, visible, over_face, speed, posture, light),
     }
+    if hand_boxes is not None and other_boxes is not None:
+        run.update(crossing_counts(hand_boxes, other_boxes, on_target,
+                                   None if failed_at is None else start))
+    return run
+
+
+def crossing_counts(hand_boxes: np.ndarray, other_boxes: np.ndarray, on_target: np.ndarray,
+                    failed_from: int | None = None) -> dict:
+    """:data:`CROSSING_KEYS` of a run (on the target where ``on_target``), or {} when the hands
+    never cross. A run that failed, started at frame ``failed_from``, met every judged crossing
+    from there and held none."""
+    if failed_from is not None:
+        on_target = np.arange(len(on_target)) >= failed_from
+    found = crossings.crossings(hand_boxes, other_boxes, on_target)
+    if not found:
+        return {}
+    s = crossings.summary(found)
+    held = 0 if failed_from is not None else s["held"]
+    return dict(zip(CROSSING_KEYS, (s["crossings"], s["met"], held), strict=True))

@@ -90,7 +90,9 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
 
     Each run is scored by both criteria (``criteria``: ``hull`` and ``mask``); its top-level
     ``tracked_frames``, ``judged_frames``, ``on_hand_fraction``, ``lost_at`` and
-    ``lost_cause`` are those of ``criterion``.
+    ``lost_cause`` are those of ``criterion``. Where the environment tells of the user's other
+    hand (``info["other_hand_bbox"]``) and the hands cross, a run also holds the crossing counts
+    (:data:`~handsim.eval.scoring.score.CROSSING_KEYS`), by each criterion too.
     """
     import tracker
     from handsim.env import HandTrackingEnv
@@ -117,6 +119,9 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
     truth = np.full((n, 2), np.nan)
     visible, over_face, speed, light = (np.zeros(n) for _ in range(4))
     posture: list[str] = []
+    # The target's and the other hand's boxes, for crossings; ``other`` stays None when the
+    # environment tells of no other hand.
+    boxes, other = np.zeros((n, 4), np.int64), None
     out = {name: {"c": np.full((n, 2), np.nan), **{c: np.zeros(n, bool) for c in CRITERIA},
                   "lost": np.zeros(n, bool), "s": 0.0} for name in trackers}
     start = None
@@ -129,6 +134,10 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
         visible[k], over_face[k] = info["hand_visible_fraction"], info["over_face"]
         speed[k], light[k] = float(np.hypot(*info["hand_velocity"])), info["light_gain"]
         posture.append(info["posture"])
+        boxes[k] = info["hand_bbox"]
+        if info.get("other_hand_bbox") is not None:
+            other = np.zeros((n, 4), np.int64) if other is None else other
+            other[k] = info["other_hand_bbox"]
         if observer is not None:
             observer.frame(k, obs, info, env)
         if start is None:
@@ -168,11 +177,13 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
                                  truth_centroids=truth, visible=visible, over_face=over_face,
                                  speed=speed, posture=posture, light=light, seconds=o["s"],
                                  frame_size=(obs.shape[1], obs.shape[0]),
-                                 failed_at=failed[name][0] if name in failed else None)
+                                 failed_at=failed[name][0] if name in failed else None,
+                                 hand_boxes=boxes, other_boxes=other)
               for c in CRITERIA}
+        keys = (*score.CRITERION_KEYS, *score.CROSSING_KEYS)
         run = {"sequence": sc.name, "seed": seed, "type": sc.type, "tracker": name,
                **by[criterion],
-               "criteria": {c: {k: by[c][k] for k in score.CRITERION_KEYS} for c in CRITERIA}}
+               "criteria": {c: {k: by[c][k] for k in keys if k in by[c]} for c in CRITERIA}}
         if name in failed:
             run["failed"] = failed[name][1]
         runs.append(run)
