@@ -13,9 +13,13 @@ floor the rest of a step (physics, room, noise, truth) sets, and so what the han
 With ``--plate`` the scenario runs over that plate (read and measured once per env, before the
 clock starts). ``--against quick/001`` also runs that scenario in turn with the one-process runs
 and gives the ratio of the two (a twin's speed against the quick suite's, in one machine state).
+The same scene with the user's other hand raised all the clip (``scene.other_hand = "moving"``,
+``other_motion.in_view = 1``; a scenario that has the other hand runs it as it is, and without
+it for the one-hand figure), also in turn, gives the two-hand figure and its ratio to one hand.
 With ``--json`` the last line is
 ``{"steps_per_s": ..., "steps_per_s_2proc": ..., "steps_per_s_2indep": ...,
-"steps_per_s_no_hand": ..., "against": ..., "ratio": ...}``.
+"steps_per_s_no_hand": ..., "steps_per_s_two_hands": ..., "two_hands_ratio": ...,
+"against": ..., "ratio": ...}``.
 """
 
 from __future__ import annotations
@@ -35,6 +39,18 @@ import handsim  # noqa: F401  (registers the env)
 from handsim.cli import args
 from handsim.errors import HandsimError
 from handsim.world.scenario import load_scenario
+from handsim.world.settings import OtherMotion
+
+
+def one_and_two_hands(scenario):
+    """(the scene with one hand, the same scene with the other hand too)."""
+    if scenario.scene.other_hand != "off":
+        one = dataclasses.replace(scenario, other_motion=None,
+                                  scene=dataclasses.replace(scenario.scene, other_hand="off"))
+        return one, scenario
+    two = dataclasses.replace(scenario, other_motion=OtherMotion(in_view=1.0),
+                              scene=dataclasses.replace(scenario.scene, other_hand="moving"))
+    return scenario, two
 
 
 def one_process(scenario, steps: int) -> float:
@@ -98,14 +114,15 @@ def main() -> None:
     args.plate_options(p)
     a = p.parse_args()
     try:
-        scenario = args.over_plate(load_scenario(a.scenario), a)
+        scenario, both = one_and_two_hands(args.over_plate(load_scenario(a.scenario), a))
         bare = dataclasses.replace(scenario, scene=dataclasses.replace(scenario.scene,
                                                                        hand=False))
         other = None if a.against is None else load_scenario(a.against)
-        one, no_hand, against = [], [], []
+        one, no_hand, two_hands, against = [], [], [], []
         for _ in range(a.repeats):  # in turn: their ratio is measured in one machine state
             one.append(one_process(scenario, a.steps))
             no_hand.append(one_process(bare, a.steps))
+            two_hands.append(one_process(both, a.steps))
             if other is not None:
                 against.append(one_process(other, a.steps))
     except HandsimError as exc:  # a bad scenario or plate: one line, before any worker starts
@@ -124,8 +141,13 @@ def main() -> None:
           + ", ".join(f"{v:.0f}" for v in indep))
     print(f"no hand   : {r0:7.1f} steps/s  (the arm and hand cost {1000 / r1 - 1000 / r0:.2f} "
           "ms of a step)  runs: " + ", ".join(f"{v:.0f}" for v in no_hand))
+    rt = statistics.median(two_hands)
+    two_ratio = statistics.median(x / y for x, y in zip(two_hands, one, strict=True))
+    print(f"two hands : {rt:7.1f} steps/s  ({two_ratio:.2f}x one hand, median of the runs' "
+          "ratios)  runs: " + ", ".join(f"{v:.0f}" for v in two_hands))
     figures = {"steps_per_s": round(r1, 1), "steps_per_s_2proc": round(r2, 1),
-               "steps_per_s_2indep": round(r3, 1), "steps_per_s_no_hand": round(r0, 1)}
+               "steps_per_s_2indep": round(r3, 1), "steps_per_s_no_hand": round(r0, 1),
+               "steps_per_s_two_hands": round(rt, 1), "two_hands_ratio": round(two_ratio, 3)}
     if against:
         ra = statistics.median(against)
         ratio = statistics.median(x / y for x, y in zip(one, against, strict=True))

@@ -58,7 +58,10 @@ def hand_truth(layer: LayerTruth, behind: Callable[[int, int, int, int], np.ndar
         bx0, by0, bx1, by1 = layer.hand_box  # inside the label canvas, by construction
         label = label[by0:by1, bx0:bx1]
         ox, oy = ox + bx0, oy + by0
-    hand8 = cv2.compare(label, HAND, cv2.CMP_EQ)  # 255 on the hand, as uint8 for cv2
+    if label.size <= 4:  # OpenCV would take so small an array for a scalar: no hand drawn
+        hand8 = np.where(label == HAND, np.uint8(255), np.uint8(0))
+    else:
+        hand8 = cv2.compare(label, HAND, cv2.CMP_EQ)  # 255 on the hand, as uint8 for cv2
     total = cv2.countNonZero(hand8) + layer.hidden  # with what the other hand hides
     h, w = hand8.shape
     X0, Y0, X1, Y1 = max(ox, 0), max(oy, 0), min(ox + w, W), min(oy + h, H)

@@ -12,6 +12,7 @@ Positions are metres in the hand plane; everything is drawn from the episode's `
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -30,6 +31,15 @@ from handsim.world.trajectory import MIN_JERK_PEAK, min_jerk
 #: before the face beside its edge (a 0.15 m wide face); lowered, its centre is this many hand
 #: lengths below the frame's bottom edge.
 OTHER_HOME_M, OTHER_FACE_M, LAP_BELOW_L = (0.06, -0.30), (0.11, -0.02), 0.7
+#: The other hand's palm direction [deg, counter-clockwise from the body's centre side]: up
+#: and inward, as a hand rests before the chest or rises from it (a right hand's 90 is up).
+OTHER_ROLL_DEG = 55.0
+#: Resting, the other hand drifts this share of the way toward the target as it moves (the
+#: hands work together). At 0.15 the two-hand suite's statistics all lie inside the real
+#: two-hand clips' ranges (``handtrack fidelity``; docs/fidelity.md): the hands' centres 3.5
+#: hand widths apart (median; real 3.1-3.5), the resting hand moving 0.08 hand widths a frame
+#: while the target moves (real 0.02-0.21).
+FOLLOW_SHARE = 0.15
 #: Beyond the target a crossing hand ends up this far past it [hand widths].
 CROSS_PAST_HW = 1.6
 #: How long the other hand stays at a move's end [s]: past the target, with it, before the face.
@@ -44,7 +54,8 @@ SPEED_SPREAD = 0.1
 class Places:
     """Where the other hand rests [m, hand plane]: each an (n, 2) track or a (2,) point."""
 
-    home: np.ndarray  # raised, resting before the chest
+    chest: np.ndarray  # held still before the chest (``scene.other_hand = "still"``)
+    home: np.ndarray  # raised and resting: before the chest, drifting with the target
     lap: np.ndarray  # lowered, below the frame
     face: np.ndarray  # before the face, beside its edge
 
@@ -117,7 +128,7 @@ def other_hand_plan(motion: OtherMotion, still: bool, target: np.ndarray, places
     """
     n = len(target)
     if still:
-        line = _Timeline(n, dt, places.home)
+        line = _Timeline(n, dt, places.chest)
         return OtherPlan(line.centre(), line.front)
     if motion.speed_mps is not None:
         speed_mps = (motion.speed_mps * (1 - SPEED_SPREAD), motion.speed_mps * (1 + SPEED_SPREAD))
@@ -127,13 +138,13 @@ def other_hand_plan(motion: OtherMotion, still: bool, target: np.ndarray, places
     if motion.in_view < 1:
         line.hold(rng.uniform(0, total - raised))
         line.move_at(places.home, rng.uniform(*speed_mps))
-    lower = line.at * dt + raised
-    while True:
+    lower = line.at * dt + raised if motion.in_view < 1 else math.inf
+    while line.at < n:
         line.hold(rng.uniform(*motion.pause_s))
         kind = motion.kind if motion.kind != "mixed" else EVENT_KINDS[int(rng.integers(
             len(EVENT_KINDS)))]
         speed = rng.uniform(*speed_mps)
-        if line.at * dt + _event_s(kind, speed, hand_width_m) >= lower:
+        if line.at * dt + _event_s(line, kind, target, places, speed) >= lower:
             break
         _event(line, kind, motion, target, places, hand_width_m, speed, rng)
     if motion.in_view < 1:
@@ -141,9 +152,13 @@ def other_hand_plan(motion: OtherMotion, still: bool, target: np.ndarray, places
     return OtherPlan(line.centre(), line.front)
 
 
-def _event_s(kind: str, speed: float, hw: float) -> float:
-    """A rough length of one event [s] (its moves out and back and its longest hold)."""
-    return 2 * MIN_JERK_PEAK * 4 * hw / speed + HOLD_S[kind][1]
+def _event_s(line: _Timeline, kind: str, target: np.ndarray, places: Places,
+             speed: float) -> float:
+    """How long one event takes [s]: its moves out and back and its longest hold."""
+    i = min(line.at, len(target) - 1)
+    to = _point(places.face if kind == "face" else target, i)
+    dist = float(np.hypot(*(to - _point(places.home, i))))
+    return 2 * MIN_JERK_PEAK * dist / speed + HOLD_S[kind][1]
 
 
 def _event(line: _Timeline, kind: str, motion: OtherMotion, target: np.ndarray, places: Places,
@@ -179,14 +194,17 @@ def other_hand_drive(scenario: Scenario, target: np.ndarray, face: np.ndarray, b
     """
     L, n, dt = scenario.person.hand_length_m, len(target), 1.0 / (fps * substeps)
     side = 1.0 if mirrored else -1.0  # the left hand shows on the image's right (+x)
-    places = Places(home=face + (side * OTHER_HOME_M[0], OTHER_HOME_M[1]),
+    chest = face + (side * OTHER_HOME_M[0], OTHER_HOME_M[1])
+    places = Places(chest=chest, home=chest + FOLLOW_SHARE * (target - chest),
                     lap=np.stack(np.broadcast_arrays(face[..., 0] + side * OTHER_HOME_M[0],
                                                      bottom_y - LAP_BELOW_L * L), -1),
                     face=face + (side * OTHER_FACE_M[0], OTHER_FACE_M[1]))
     motion = scenario.other_motion or OtherMotion()
     plan = other_hand_plan(motion, scenario.scene.other_hand == "still", target, places,
                            KNUCKLE_SPAN * L, scenario.motion.speed_range_mps, dt, rng)
-    own_roll = trajectory.hand_roll(n, dt, rng)  # in its rig's frame
+    # In its rig's frame (a right arm's): the fingers up and toward the body's centre, along
+    # the forearm as it lies across the chest, with the target's natural wobble.
+    own_roll = trajectory.hand_roll(n, dt, rng) + math.radians(OTHER_ROLL_DEG) - math.pi / 2
     wrist = plan.centre - HAND_CENTRE_FROM_WRIST * L * unit(
         mirror_angles(own_roll) if mirrored else own_roll)
     if mirrored:

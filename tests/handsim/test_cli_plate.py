@@ -132,3 +132,21 @@ def test_a_plate_folder_of_another_size_renders(tmp_path):
     folder, _ = helpers.write_plate(tmp_path, frames=8, size=(320, 240), video=False)
     assert main(["render", str(_crossing(tmp_path)), "--plate", str(folder), "--out",
                  str(tmp_path / "a.mp4"), "--truth", str(tmp_path / "a.csv")]) == 0
+
+
+def test_render_over_a_plate_draws_both_hands_and_writes_both_hands_truth(plate_video,
+                                                                          tmp_path):
+    from handsim.eval.formats.masks import load_masks
+
+    scenario = tmp_path / "two.toml"
+    scenario.write_text(CROSSING + '[scene]\nother_hand = "still"\n')
+    out, truth, masks = tmp_path / "b.mp4", tmp_path / "b.truth.csv", tmp_path / "b.npz"
+    assert main(["render", str(scenario), "--plate", str(plate_video[0]), "--plate-frames",
+                 "0:19", "--out", str(out), "--truth", str(truth), "--masks", str(masks)]) == 0
+    rows = _lines(tmp_path / "b.hands.csv")
+    assert rows[0][:4] == ["frame", "hand", "detected", "score"] and len(rows) == 1 + 2 * 45
+    assert [r[1] for r in rows[1:3]] == ["A", "B"]
+    assert sum(r[2] == "1" for r in rows[2::2]) > 40  # the other hand, in view over the plate
+    m = load_masks(masks)
+    assert m.other is not None and m.other.bits.any()
+    assert not (m.bits & m.other.bits).any()  # a pixel shows one hand at most

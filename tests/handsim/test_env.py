@@ -34,6 +34,16 @@ def test_check_env_passes_on_every_registered_id(env_id):
     env.close()
 
 
+@pytest.mark.parametrize("scenario", ["two_hands/006", "two_hands/007"])
+def test_check_env_passes_with_the_other_hand_lowered_or_as_the_target(scenario):
+    env = gym.make(handsim.ENV_ID, scenario=scenario, render_mode="rgb_array")  # 006 starts
+    with warnings.catch_warnings():  # with the other hand in the lap
+        warnings.simplefilter("error")
+        warnings.filterwarnings("ignore", message=NORMALISATION_ADVICE)
+        check_env(env.unwrapped)
+    env.close()
+
+
 def test_registration_is_idempotent_and_module_prefixed_make_works():
     handsim._register_envs()
     handsim._register_envs()
