@@ -150,12 +150,17 @@ def keypoint_visibility(layer: LayerTruth, frame_shape: tuple[int, int]) -> np.n
     here = np.zeros(len(xy), np.uint8)
     here[ok] = layer.parts[local[ok, 1], local[ok, 0]]
     out = ok & (OWNERS == here[:, None]).any(1)
-    for i in np.flatnonzero(ok & (here == 0)):  # rare: on the edge of its part
-        lx, ly = local[i]
-        around = layer.parts[max(ly - 1, 0):ly + 2, max(lx - 1, 0):lx + 2]
-        out[i] = bool(np.isin(around, OWNERS[i]).any())
+    edge = np.flatnonzero(ok & (here == 0))  # on the edge of its part: look around it
+    if len(edge):
+        # (E, 9) pixels around each; clamped at the canvas's edge, where they repeat its pixels
+        ys = np.clip(local[edge, 1, None] + AROUND[:, 1], 0, h - 1)
+        xs = np.clip(local[edge, 0, None] + AROUND[:, 0], 0, w - 1)
+        near = layer.parts[ys, xs]
+        out[edge] = (near[:, :, None] == OWNERS[edge, None, :]).any((1, 2))
     return out
 
 
+#: The 3x3 neighbourhood of a pixel, (9, 2) offsets (dx, dy).
+AROUND = np.array([(dx, dy) for dy in (-1, 0, 1) for dx in (-1, 0, 1)])
 #: KEYPOINT_PARTS as a (21, 2) array, padded with a part id no pixel has.
 OWNERS = np.array([(*parts, 255)[:2] for parts in KEYPOINT_PARTS], np.uint8)

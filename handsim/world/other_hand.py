@@ -45,7 +45,7 @@ CROSS_PAST_HW = 1.6
 #: How long the other hand stays at a move's end [s]: past the target, with it, before the face.
 HOLD_S = {"cross": (0.2, 0.8), "meet": (0.6, 2.0), "face": (0.8, 2.0)}
 #: The drawable kinds a "mixed" plan chooses among.
-EVENT_KINDS = tuple(k for k in OTHER_KINDS if k != "mixed")
+EVENT_KINDS = tuple(k for k in OTHER_KINDS if k not in ("mixed", "replay"))
 #: Peak speed of a move spreads this much about the drawn or given speed (relative).
 SPEED_SPREAD = 0.1
 

@@ -197,8 +197,12 @@ class Scene:
 
     def _other_hand(self, base: Layout, reach: tuple[float, float], axis: float, mirrored: bool,
                     rng: np.random.Generator) -> tuple[HandDrive, Layout, np.ndarray]:
-        """The other hand, planned about the target's centre (:mod:`~.other_hand`)."""
+        """The other hand, planned about the target's centre (:mod:`~.other_hand`), or
+        replayed."""
         L, n = self.scenario.person.hand_length_m, len(self.drive.wrist_targets)
+        motion = self.scenario.other_motion
+        if motion is not None and motion.kind == REPLAY:
+            return self._other_replay(motion, base, reach, axis, mirrored, rng)
         wrist, roll = self.drive.wrist_targets, self.drive.roll
         if self.drive.axis is not None:
             wrist, roll = mirror_points(wrist, axis), mirror_angles(roll)
@@ -207,6 +211,31 @@ class Scene:
         return other_hand_drive(self.scenario, wrist + HAND_CENTRE_FROM_WRIST * L * unit(roll),
                                 self._face_path(n), lap_y, base, reach, axis, mirrored,
                                 self.fps, SUBSTEPS, rng)
+
+    def _other_replay(self, motion, base: Layout, reach: tuple[float, float], axis: float,
+                      mirrored: bool, rng: np.random.Generator
+                      ) -> tuple[HandDrive, Layout, np.ndarray]:
+        """The other hand replayed as the target is (``other_motion.kind = "replay"``), its
+        arm seated where it reaches the path, in front of the target or behind it throughout."""
+        L, n = self.scenario.person.hand_length_m, len(self.drive.wrist_targets)
+        wrist, roll = replay.wrist_and_roll(motion, n, SUBSTEPS, 1.0 / (self.fps * SUBSTEPS), rng)
+        k1 = self.scenario.camera.distortion
+        if k1:
+            wrist = undistort(wrist, k1, self.camera.width, self.camera.height)
+        wrist = self.camera.unproject(wrist, self.layout.hand_depth_m)
+        if mirrored:
+            wrist, roll = mirror_points(wrist, axis), mirror_angles(roll)
+        pivot = base.pivot_hand_m
+        if self.scenario.scene.shoulder is None:
+            pivot = replay.reaching_pivot(wrist, pivot, *reach, roll, (UPPER_ARM * L, FOREARM * L))
+        layout, wrist = _moved_arm(base, pivot), within_reach(wrist, pivot, *reach)
+        postures = replay.posture_names(motion.curl) if motion.curl is not None else \
+            [(0, motion.posture)]
+        rig = Rig(L, pivot, wrist[0], float(roll[0]), self.fps, SUBSTEPS,
+                  FINGER_HZ if motion.curl is None else replay.CURL_HZ)
+        drive = HandDrive(rig, wrist, roll, postures, motion.curl, axis if mirrored else None)
+        return (drive, mirrored_layout(layout, axis) if mirrored else layout,
+                np.full(n, motion.front >= 0.5))
 
     def _face_path(self, n: int) -> np.ndarray:
         """The face centre in the hand plane [m] at each of ``n`` sub-steps: at rest, or where

@@ -14,8 +14,9 @@ from handsim.world.posture import POSTURES
 
 #: ``scene.other_hand``: the other hand left out, held still in view, or moving.
 OTHER_HAND_MODES = ("off", "still", "moving")
-#: ``other_motion.kind``: what the other hand does while raised (see :class:`OtherMotion`).
-OTHER_KINDS = ("cross", "meet", "face", "mixed")
+#: ``other_motion.kind``: what the other hand does while raised (see :class:`OtherMotion`), or
+#: "replay": its path given frame by frame.
+OTHER_KINDS = ("cross", "meet", "face", "mixed", "replay")
 
 
 @dataclass(frozen=True)
@@ -136,6 +137,10 @@ class OtherMotion:
     the target (``face``); ``mixed`` draws one of these each time. ``gap_hw`` is how close the
     hands' centres come [hand widths] (0: one right over the other); ``front`` the chance that
     the other hand passes in front of the target rather than behind it.
+
+    ``kind = "replay"`` (a twin of a real two-hand clip) gives its wrist, palm direction and
+    curls frame by frame as ``motion.path``, ``roll_deg`` and ``curl`` give the target's; it
+    is in front of the target all the clip if ``front`` is 0.5 or more, else behind it.
     """
 
     kind: str = field(default="mixed", metadata=one_of(*OTHER_KINDS))
@@ -149,6 +154,19 @@ class OtherMotion:
     #: Waits between its moves [s].
     pause_s: tuple[float, float] = field(default=(0.4, 1.5), metadata=bounded(0.0, 10,
                                                                                ordered=True))
+    path: tuple[tuple[float, float], ...] | None = field(default=None,
+                                                         metadata=bounded(-10**4, 10**4))
+    roll_deg: tuple[float, ...] | None = field(default=None, metadata=bounded(-720, 720))
+    curl: tuple[tuple[float, float, float, float, float], ...] | None = field(
+        default=None, metadata=bounded(0.0, 1.0))
 
     def __post_init__(self) -> None:
         check_fields(self)
+        if (self.kind == "replay") != (self.path is not None):
+            raise ScenarioError("'other_motion.path' (the other wrist at every frame) goes with "
+                                "other_motion.kind = \"replay\", and only with it")
+        for key in ("roll_deg", "curl"):
+            given = getattr(self, key)
+            if given is not None and (self.path is None or len(given) != len(self.path)):
+                raise ScenarioError(f"'other_motion.{key}' needs other_motion.path and one entry "
+                                    "per entry of it")

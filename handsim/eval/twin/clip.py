@@ -37,7 +37,8 @@ class RealClip:
     ``frames``: every frame fitted to 640x480 RGB uint8; ``centroid`` (N, 2), ``box`` (N, 4)
     x, y, w, h [px] and ``visible`` (N,) the truth mapped through the same fit (NaN and 0 where
     the truth has no hand; ``visible`` also scaled by the share of the box inside the fitted
-    frame); ``landmarks`` (N, 21, 2) [px] mapped likewise, NaN where none was found, or None.
+    frame); ``landmarks`` (N, 21, 2) [px] mapped likewise, NaN where none was found, or None;
+    ``other`` the user's other hand's landmarks likewise, from a two-hand file (else None).
     """
 
     name: str
@@ -48,6 +49,7 @@ class RealClip:
     box: np.ndarray
     visible: np.ndarray
     landmarks: np.ndarray | None
+    other: np.ndarray | None = None
 
     def __len__(self) -> int:
         return len(self.frames)
@@ -117,14 +119,15 @@ def read_clip(source: str, truth_path: Path, landmarks_path: Path | None = None)
         raise HandsimError(f"truth file {truth_path} has {len(truth)} rows but {source} has "
                            f"{len(frames)} frames: give the truth made for this clip")
     box = map_boxes(truth.box, size)
-    landmarks = None
+    landmarks = other = None
     if landmarks_path is not None:
-        raw = clip_landmarks(Path(landmarks_path), len(frames), names, truth.box)
+        raw, raw_other = clip_landmarks(Path(landmarks_path), len(frames), names, truth.box)
         landmarks = map_points(raw, size)
+        other = None if raw_other is None else map_points(raw_other, size)
     src = Path(source)
     name = src.name if src.is_dir() else src.stem
     return RealClip(name, str(source), fps, tuple(frames), map_points(truth.centroid, size), box,
-                    truth.visible * share_inside(box), landmarks)
+                    truth.visible * share_inside(box), landmarks, other)
 
 
 def _frames(source: str) -> tuple[list[np.ndarray], tuple[int, int], float, list[str]]:
@@ -151,10 +154,11 @@ def _frames(source: str) -> tuple[list[np.ndarray], tuple[int, int], float, list
 
 
 def clip_landmarks(path: Path, count: int, names: list[str], truth_box: np.ndarray
-                   ) -> np.ndarray:
-    """(count, 21, 2) landmarks [px of the source] of the clip's hand, NaN where not found:
-    a ``file`` key is the frame of that image among ``names``, else the key is the frame
-    number; of several hand identities, the one :func:`matching_hand` picks."""
+                   ) -> tuple[np.ndarray, np.ndarray | None]:
+    """(count, 21, 2) landmarks [px of the source] of the clip's hand, NaN where not found,
+    and of the other hand where the file holds two identities (else None): a ``file`` key is
+    the frame of that image among ``names``, else the key is the frame number; the clip's hand
+    is the identity :func:`matching_hand` picks, the other the first of the rest."""
     where = {n: k for k, n in enumerate(names)}
     by_hand: dict[str, np.ndarray] = {}
     for key, hand, kp in read_landmark_rows(path):
@@ -170,8 +174,10 @@ def clip_landmarks(path: Path, count: int, names: list[str], truth_box: np.ndarr
                                "give the landmarks made for this clip")
         by_hand.setdefault(hand, np.full((count, 21, 2), np.nan))[frame] = kp
     if not by_hand:
-        return np.full((count, 21, 2), np.nan)
-    return by_hand[matching_hand(by_hand, truth_box)]
+        return np.full((count, 21, 2), np.nan), None
+    mine = matching_hand(by_hand, truth_box)
+    rest = sorted(set(by_hand) - {mine})
+    return by_hand[mine], (by_hand[rest[0]] if rest else None)
 
 
 def matching_hand(by_hand: dict[str, np.ndarray], truth_box: np.ndarray) -> str:

@@ -19,7 +19,7 @@ import cv2
 import numpy as np
 
 from handsim.errors import HandsimError
-from handsim.eval.twin import fit, surroundings
+from handsim.eval.twin import fit, other, surroundings
 from handsim.eval.twin.clip import RealClip
 from handsim.eval.twin.writer import rounded
 from handsim.io.face_finder import FaceCascade
@@ -104,7 +104,11 @@ def make_twin(clip: RealClip, plate_frames: tuple[int, int] | None = None,
     if plate_frames is not None:
         check_plate_frames(clip, plate_frames)
     notes: list[str] = []
-    motion, scene = _motion(clip, hand, notes), _geometry(clip, hand, notes)
+    scene = _geometry(clip, hand, notes)
+    two = other.other_hand(clip, hand, scene["hand_length_px"], notes)
+    if two is not None:
+        scene.update(two.scene)
+    motion = _motion(clip, hand, notes, left=two is not None and two.scene["target"] == "left")
     face = _face(clip)
     if face is None:
         notes.append(f"no face found in {clip.name}: the twin draws none")
@@ -125,7 +129,8 @@ def make_twin(clip: RealClip, plate_frames: tuple[int, int] | None = None,
         scene["plate"] = str(write_plate(clip, plate_frames, plate_dir))
     ours = {"frames": len(clip), "seed": TWIN_SEED, "person": person,
             **({} if sleeve is None else {"sleeve_length": sleeve}),
-            "camera": {"fps": float(clip.fps)}, "scene": scene, "motion": motion}
+            "camera": {"fps": float(clip.fps)}, "scene": scene, "motion": motion,
+            **({} if two is None else {"other_motion": two.motion})}
     if plate_frames is None:  # one round on the twin itself: its own room, skin, noise, shutter
         tables, more = photometry(clip, face, twin=ours)
         if "person" in tables:
@@ -142,12 +147,13 @@ def _merged(theirs: dict, ours: dict) -> dict:
             out[key] = {**out[key], **value}
         else:
             out[key] = value
-    return {k: out[k] for k in sorted(out, key=lambda k: k == "motion")}  # motion last
+    return {k: out[k] for k in sorted(out, key=lambda k: k in ("motion", "other_motion"))}
 
 
-def _motion(clip: RealClip, hand: SimulatedHand, notes: list[str]) -> dict:
+def _motion(clip: RealClip, hand: SimulatedHand, notes: list[str], left: bool = False) -> dict:
     """The replayed motion: the wrist's path, and with landmarks the fingers' curls and the
-    direction that best lays the simulator's hand over the real one."""
+    direction that best lays the simulator's hand (a ``left`` one: mirrored) over the real
+    one."""
     lm = clip.landmarks
     motion = {"kind": "replay", "path": fit.wrist_path(lm, clip.centroid, clip.box).tolist()}
     if lm is None or not np.isfinite(lm).all((1, 2)).any():
@@ -155,7 +161,7 @@ def _motion(clip: RealClip, hand: SimulatedHand, notes: list[str]) -> dict:
                      "its wrist at the bottom of the truth box")
         return motion
     curl = fit.curls(fit.finger_measures(lm), hand.levels, hand.measures)
-    roll = fit.hand_roll_deg(lm, curl, hand.shapes, hand.levels)
+    roll = other.roll_deg(lm, curl, hand, left)
     motion["roll_deg"] = np.clip(roll, -720.0, 720.0).tolist()
     motion["curl"] = curl.tolist()
     return motion

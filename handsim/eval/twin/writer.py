@@ -48,18 +48,25 @@ def _inline(value: Any) -> str:
     return repr(value)
 
 
+#: The tables holding per-frame arrays, written last in this order: the target's motion and
+#: the other hand's.
+MOVING_TABLES = ("motion", "other_motion")
+
+
 def to_toml(scenario: Mapping[str, Any]) -> str:
-    """The TOML text of a (rounded) scenario mapping whose ``motion`` table comes last; raises
-    ValueError if the text would not load back to ``scenario``."""
-    if list(scenario)[-1] != "motion":
-        raise ValueError("the scenario's motion table must come last")
-    motion = dict(scenario["motion"])
-    per_frame = {k: motion.pop(k) for k in PER_FRAME if k in motion}
-    head = tomli_w.dumps({**scenario, "motion": motion})
-    lines = [head.rstrip("\n")]  # ends inside [motion]: the per-frame arrays follow it
-    for key, values in per_frame.items():
-        lines += [f"{key} = [", *(f"    {_inline(v)}," for v in values), "]"]
-    text = "\n".join(lines) + "\n"
+    """The TOML text of a (rounded) scenario mapping whose ``motion`` (and ``other_motion``)
+    tables come last; raises ValueError if the text would not load back to ``scenario``."""
+    moving = [k for k in MOVING_TABLES if k in scenario]
+    if not moving or list(scenario)[-len(moving):] != moving:
+        raise ValueError("the scenario's motion table must come last (then other_motion)")
+    lines = [tomli_w.dumps({k: v for k, v in scenario.items() if k not in moving}).rstrip("\n")]
+    for name in moving:
+        table = dict(scenario[name])
+        per_frame = {k: table.pop(k) for k in PER_FRAME if k in table}
+        lines += ["", tomli_w.dumps({name: table}).strip("\n")]  # ends inside the table
+        for key, values in per_frame.items():
+            lines += [f"{key} = [", *(f"    {_inline(v)}," for v in values), "]"]
+    text = "\n".join(lines).lstrip("\n") + "\n"
     if tomllib.loads(text) != scenario:
         raise ValueError("the twin's TOML does not load back to its scenario")
     return text
