@@ -183,7 +183,8 @@ def add_parsers(sub) -> None:
     r.set_defaults(func=render)
     f = sub.add_parser("fidelity", help="the sim-to-real gap: the same statistics on a "
                        "simulated suite and on real clips")
-    f.add_argument("--suite", default="quick", help="quick, table1, extra, or a folder of .toml")
+    f.add_argument("--suite", default="quick",
+                   help="quick, table1, extra, two_hands, or a folder of .toml")
     f.add_argument("--real", type=a.opencv_video, required=True,
                    help="a folder of real clips, each with its truth (NAME.hands.csv files "
                    "there, both hands' landmarks, add the two-hand statistics)")

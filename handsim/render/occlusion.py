@@ -44,3 +44,21 @@ def occlude(back: LayerTruth, front: LayerTruth) -> LayerTruth:
     label[ar, ac][cover] = 0
     parts[ar, ac][cover] = 0
     return dataclasses.replace(back, label=label, parts=parts, hidden=back.hidden + hidden)
+
+
+def merged_cover(covers: list) -> tuple[tuple[int, int], np.ndarray] | None:
+    """One cover ((x, y), alpha) for layers composited back to front, each ((x, y), alpha):
+    what they cover together (alpha over alpha), so effects that apply to the layers only
+    (a plate's noise and compression) apply once where they overlap."""
+    if len(covers) <= 1:
+        return covers[0] if covers else None
+    x0 = min(x for (x, _), _ in covers)
+    y0 = min(y for (_, y), _ in covers)
+    x1 = max(x + a.shape[1] for (x, _), a in covers)
+    y1 = max(y + a.shape[0] for (_, y), a in covers)
+    out = np.zeros((y1 - y0, x1 - x0), np.float32)
+    for (x, y), alpha in covers:
+        a = alpha.astype(np.float32) / 255.0
+        region = out[y - y0:y - y0 + a.shape[0], x - x0:x - x0 + a.shape[1]]
+        region[:] = a + region * (1.0 - a)
+    return (x0, y0), np.rint(out * 255.0).astype(np.uint8)

@@ -24,7 +24,7 @@ from handsim.render import sensor, skin
 from handsim.render.arm import ArmLayer, LayerTruth
 from handsim.render.labels import FACE_SKIN, HAND, OTHER_HAND
 from handsim.render.lens import Lens
-from handsim.render.occlusion import occlude
+from handsim.render.occlusion import merged_cover, occlude
 from handsim.render.static import StaticLayers
 from handsim.world.scene import Scene
 
@@ -107,7 +107,8 @@ class Renderer:
         bd.show(k, *(live or (None, None)))
         frame = bd.rgb.copy()
         truth = self._arms(frame, blur_px, (0, 0), bd.plate.gains[k] if live is None else None)
-        for cover in self.covers:
+        cover = merged_cover(self.covers)  # both hands' layers at once, where there are two
+        if cover is not None:
             self.noise.apply(frame, rng, cover)
             if sc.scenario.camera.jpeg_quality:
                 sensor.jpeg_cover(frame, sc.scenario.camera.jpeg_quality, cover)

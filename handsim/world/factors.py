@@ -81,6 +81,9 @@ def _skin_tone(data: dict, v: float) -> None:
 
 def _other_in_view(data: dict, v: float) -> None:
     scene = _table(data, "scene")
+    if scene.get("other_hand", "off") == "still":
+        raise ScenarioError("factor 'other_hand_in_view' needs a moving other hand; "
+                            "scene.other_hand is \"still\"")
     if v == 0:  # no other hand: its motion goes too
         scene["other_hand"] = "off"
         data.pop("other_motion", None)
@@ -164,8 +167,11 @@ def apply_factors(data: dict, factors: Mapping[str, Any], where: str) -> dict:
     values = {k: check(k, v, where) for k, v in factors.items()}
     motion = data.get("motion")
     replayed = isinstance(motion, dict) and motion.get("kind") == "replay"
-    for name in PATH_FACTORS:
-        if replayed and name in values:
+    other = data.get("other_motion")
+    other_replayed = isinstance(other, dict) and other.get("kind") == "replay"
+    for name in (*PATH_FACTORS, *OTHER_HAND_FACTORS):
+        if (replayed and name in PATH_FACTORS or other_replayed and name in OTHER_HAND_FACTORS
+                ) and name in values:
             raise ScenarioError(f"{where}: factor '{name}' cannot apply to a replayed motion "
                                 "(its path is given frame by frame); vary another factor")
     for name in ORDER:

@@ -12,6 +12,8 @@ Positions are metres in the hand plane; everything is drawn from the episode's `
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
 from dataclasses import dataclass
 
@@ -21,7 +23,8 @@ from handsim.world import trajectory
 from handsim.world.hand_dimensions import HAND_CENTRE_FROM_WRIST, KNUCKLE_SPAN
 from handsim.world.hand_drive import HandDrive
 from handsim.world.mirror import mirror_angles, mirror_points, mirrored_layout
-from handsim.world.rig import Rig, unit, within_reach
+from handsim.world.reach import clear_of_pivot, unit, within_reach
+from handsim.world.rig import Rig
 from handsim.world.scenario import Motion, Scenario
 from handsim.world.settings import OTHER_KINDS, OtherMotion
 from handsim.world.trajectory import MIN_JERK_PEAK, min_jerk
@@ -35,11 +38,13 @@ OTHER_HOME_M, OTHER_FACE_M, LAP_BELOW_L = (0.06, -0.30), (0.11, -0.02), 0.7
 #: and inward, as a hand rests before the chest or rises from it (a right hand's 90 is up).
 OTHER_ROLL_DEG = 55.0
 #: Resting, the other hand drifts this share of the way toward the target as it moves (the
-#: hands work together). At 0.15 the two-hand suite's statistics all lie inside the real
-#: two-hand clips' ranges (``handtrack fidelity``; docs/fidelity.md): the hands' centres 3.5
-#: hand widths apart (median; real 3.1-3.5), the resting hand moving 0.08 hand widths a frame
-#: while the target moves (real 0.02-0.21).
-FOLLOW_SHARE = 0.15
+#: hands work together). At 0.3 the two-hand suite's statistics lie inside the real two-hand
+#: clips' ranges (``handtrack fidelity``; docs/fidelity.md), the hands' centres 3.5 hand widths
+#: apart (median; real 3.1-3.5).
+FOLLOW_SHARE = 0.3
+#: Peak speed of the rise from the lap and the fall back [m/s]: quick, whatever the gesture's
+#: speed (the real two-hand clips' hands come up and drop in a fast, blurred move).
+RAISE_MPS = (0.6, 1.2)
 #: Beyond the target a crossing hand ends up this far past it [hand widths].
 CROSS_PAST_HW = 1.6
 #: How long the other hand stays at a move's end [s]: past the target, with it, before the face.
@@ -58,6 +63,7 @@ class Places:
     home: np.ndarray  # raised and resting: before the chest, drifting with the target
     lap: np.ndarray  # lowered, below the frame
     face: np.ndarray  # before the face, beside its edge
+    side: float = 1.0  # +1: the other hand is the left one, on the image's right (+x); -1
 
 
 @dataclass(frozen=True)
@@ -133,32 +139,53 @@ def other_hand_plan(motion: OtherMotion, still: bool, target: np.ndarray, places
     if motion.speed_mps is not None:
         speed_mps = (motion.speed_mps * (1 - SPEED_SPREAD), motion.speed_mps * (1 + SPEED_SPREAD))
     total = n * dt
-    raised = motion.in_view * total
+    if motion.in_view == 0:  # never raised
+        line = _Timeline(n, dt, places.lap)
+        return OtherPlan(line.centre(), line.front)
     line = _Timeline(n, dt, places.home if motion.in_view >= 1 else places.lap)
+    fall_at = math.inf  # when the hand starts back down to the lap [s]
     if motion.in_view < 1:
-        line.hold(rng.uniform(0, total - raised))
-        line.move_at(places.home, rng.uniform(*speed_mps))
-    lower = line.at * dt + raised if motion.in_view < 1 else math.inf
+        raised = motion.in_view * total  # from the start of the rise to the end of the fall
+        start = rng.uniform(0, total - raised)
+        fall = rng.uniform(*RAISE_MPS)
+        line.hold(start)
+        line.move_at(places.home, rng.uniform(*RAISE_MPS))
+        fall_at = start + raised - _move_s(line, places.home, places.lap, fall)
     while line.at < n:
-        line.hold(rng.uniform(*motion.pause_s))
+        pause = rng.uniform(*motion.pause_s)
         kind = motion.kind if motion.kind != "mixed" else EVENT_KINDS[int(rng.integers(
             len(EVENT_KINDS)))]
         speed = rng.uniform(*speed_mps)
-        if line.at * dt + _event_s(line, kind, target, places, speed) >= lower:
-            break
+        if line.at * dt + pause + _event_s(line, kind, target, places, speed) > fall_at:
+            break  # no time left for it: rest until the fall
+        line.hold(pause)
         _event(line, kind, motion, target, places, hand_width_m, speed, rng)
     if motion.in_view < 1:
-        line.move_at(places.lap, rng.uniform(*speed_mps))
+        line.hold(max(fall_at - line.at * dt, 0.0))
+        line.move_at(places.lap, fall)
     return OtherPlan(line.centre(), line.front)
+
+
+def _move_s(line: _Timeline, a: np.ndarray, b: np.ndarray, speed: float) -> float:
+    """How long a move from ``a`` to ``b`` (as they are now) takes at peak ``speed`` [s]."""
+    i = min(line.at, line.n - 1)
+    return MIN_JERK_PEAK * float(np.hypot(*(_point(b, i) - _point(a, i)))) / speed
 
 
 def _event_s(line: _Timeline, kind: str, target: np.ndarray, places: Places,
              speed: float) -> float:
     """How long one event takes [s]: its moves out and back and its longest hold."""
-    i = min(line.at, len(target) - 1)
-    to = _point(places.face if kind == "face" else target, i)
-    dist = float(np.hypot(*(to - _point(places.home, i))))
-    return 2 * MIN_JERK_PEAK * dist / speed + HOLD_S[kind][1]
+    to = places.face if kind == "face" else target
+    return 2 * _move_s(line, places.home, to, speed) + HOLD_S[kind][1]
+
+
+def own_stream(rng: np.random.Generator) -> np.random.Generator:
+    """A generator for the other hand's draws, seeded from ``rng``'s state without drawing
+    from it: the room, the noise and all else drawn after it are the same with the other hand
+    or without it, whatever its settings."""
+    state = json.dumps(rng.bit_generator.state, sort_keys=True, default=str)
+    digest = hashlib.sha256(state.encode()).digest()
+    return np.random.default_rng(int.from_bytes(digest[:16], "little"))
 
 
 def _event(line: _Timeline, kind: str, motion: OtherMotion, target: np.ndarray, places: Places,
@@ -167,9 +194,9 @@ def _event(line: _Timeline, kind: str, motion: OtherMotion, target: np.ndarray, 
     if kind == "face":
         line.move_at(places.face, speed)
     else:
-        i = min(line.at, len(target) - 1)
-        # Across the body: toward the target and past it sideways, level with it.
-        u = np.array([1.0 if target[i, 0] >= _point(places.home, i)[0] else -1.0, 0.0])
+        # Across the body, level with the target: a crossing ends past it on the body's other
+        # side (the arms cross), a meeting beside it on the other hand's own side.
+        u = np.array([-places.side, 0.0])
         line.set_front(bool(rng.random() < motion.front))
         if kind == "cross":
             to = target + (u * CROSS_PAST_HW + (0.0, motion.gap_hw * rng.choice((-1, 1)))) * hw
@@ -198,7 +225,7 @@ def other_hand_drive(scenario: Scenario, target: np.ndarray, face: np.ndarray, b
     places = Places(chest=chest, home=chest + FOLLOW_SHARE * (target - chest),
                     lap=np.stack(np.broadcast_arrays(face[..., 0] + side * OTHER_HOME_M[0],
                                                      bottom_y - LAP_BELOW_L * L), -1),
-                    face=face + (side * OTHER_FACE_M[0], OTHER_FACE_M[1]))
+                    face=face + (side * OTHER_FACE_M[0], OTHER_FACE_M[1]), side=side)
     motion = scenario.other_motion or OtherMotion()
     plan = other_hand_plan(motion, scenario.scene.other_hand == "still", target, places,
                            KNUCKLE_SPAN * L, scenario.motion.speed_range_mps, dt, rng)
@@ -209,7 +236,9 @@ def other_hand_drive(scenario: Scenario, target: np.ndarray, face: np.ndarray, b
         mirror_angles(own_roll) if mirrored else own_roll)
     if mirrored:
         wrist = mirror_points(wrist, axis)
-    wrist = within_reach(wrist, base.pivot_hand_m, *reach)
+    # Resting close to its armpit, the hand lies across the body (not pushed out any way).
+    wrist = within_reach(clear_of_pivot(wrist, base.pivot_hand_m, reach[0]), base.pivot_hand_m,
+                         *reach)
     postures = trajectory.posture_schedule(
         Motion(posture=motion.posture, posture_change=motion.posture_change), scenario.frames,
         fps, rng)

@@ -326,15 +326,3 @@ def _elbow_ik(shoulder: np.ndarray, wrist: np.ndarray, upper: float, fore: float
     u = d / np.hypot(*d)
     normal = np.array([-u[1], u[0]])  # counter-clockwise of shoulder->wrist: out and down
     return shoulder + along * u + across * normal
-
-
-def unit(angles: np.ndarray) -> np.ndarray:
-    """(n, 2) unit vectors of (n,) directions [rad]."""
-    return np.stack([np.cos(angles), np.sin(angles)], 1)
-
-
-def within_reach(points: np.ndarray, pivot: np.ndarray, near: float, far: float) -> np.ndarray:
-    """Points moved radially into the annulus near <= |p - pivot| <= far a two-link arm reaches."""
-    d = points - pivot
-    r = np.maximum(np.hypot(d[:, 0], d[:, 1])[:, None], 1e-9)
-    return pivot + d * (np.clip(r, near, far) / r)

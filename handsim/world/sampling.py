@@ -9,7 +9,7 @@ scenario's own seed, whether a second person is behind the user (walking at the
 ``other_hand_*`` factors). The clip has RANDOM_FRAMES frames unless ``frames`` is fixed.
 
 The other hand's draws come from a stream of their own, seeded by the scenario's seed, so a
-random scenario drawn without it is the one this function drew before the other hand existed.
+random scenario's other factors are the same whether it has the other hand or not.
 """
 
 from __future__ import annotations
@@ -33,13 +33,15 @@ SECOND_PERSON_SHARE = 0.3
 #: like the target (same skin, size and motion), where every tracker fails on real two-hand
 #: clips, so robustness runs see it in half of them.
 OTHER_HAND_SHARE = 0.5
-#: The other hand's stream: seeded by (the scenario's seed, this number).
+#: The other hand's stream is seeded by (the scenario's seed, this number): any fixed number
+#: names a stream apart from the scenario's own.
 OTHER_HAND_STREAM = 28
 
 
 def sample_scenario(rng: np.random.Generator, **fixed: Any) -> Scenario:
     """A scenario drawn from ``rng``; ``fixed`` sets any factor (``speed_mps=1.5``) or choice
-    (``person``, ``kind``, ``posture_change``, ``second_person``, ``frames``). The same draws,
+    (``person``, ``kind``, ``posture_change``, ``second_person``, ``other_hand`` (bool),
+    ``frames``). The same draws,
     the same scenario."""
     unknown = sorted(set(fixed) - set(fx.FACTORS) - set(CHOICES))
     if unknown:
@@ -70,8 +72,14 @@ def _other_hand(seed: int, fixed: dict[str, Any]) -> dict[str, float]:
     given = {k: v for k, v in fixed.items() if k in fx.OTHER_HAND_FACTORS}
     values = fx.sample_factors(rng, given, names=fx.OTHER_HAND_FACTORS)
     if "other_hand" in fixed:
-        present = bool(fixed["other_hand"])
-    if "other_hand_in_view" in given:
+        if not isinstance(fixed["other_hand"], bool):
+            raise ScenarioError(f"sample_scenario: other_hand must be True or False, got "
+                                f"{fixed['other_hand']!r}")
+        present = fixed["other_hand"]
+        if present and given.get("other_hand_in_view", 1.0) == 0:
+            raise ScenarioError("sample_scenario: other_hand=True with other_hand_in_view=0 "
+                                "(never in view) contradict each other")
+    elif "other_hand_in_view" in given:
         present = values["other_hand_in_view"] > 0
     if not present:
         if "other_hand_gap_hw" in given:

@@ -22,7 +22,7 @@ from handsim.errors import ScenarioError
 from handsim.world.chromaticity import SKIN_LOCUS_G, SKIN_LOCUS_R, chromaticity, in_skin_locus
 from handsim.world.config import bounded, build, check_fields, one_of
 from handsim.world.factors import apply_factors
-from handsim.world.settings import CameraConfig, Lighting, OtherMotion, SceneConfig
+from handsim.world.settings import ROLL_LIMIT_DEG, CameraConfig, Lighting, OtherMotion, SceneConfig
 
 #: Peak hand speed of each movement [m/s]. Slow: a hand drifting past the face in 1-3 s, the
 #: paper's slow videos; quick: a sweeping wave or a fast point, as fast in hand widths a frame
@@ -96,7 +96,8 @@ class Motion:
     #: middle, ring, little; 0 straight, 1 curled into a fist) at every frame.
     path: tuple[tuple[float, float], ...] | None = field(default=None,
                                                          metadata=bounded(-10**4, 10**4))
-    roll_deg: tuple[float, ...] | None = field(default=None, metadata=bounded(-720, 720))
+    roll_deg: tuple[float, ...] | None = field(
+        default=None, metadata=bounded(-ROLL_LIMIT_DEG, ROLL_LIMIT_DEG))
     curl: tuple[tuple[float, float, float, float, float], ...] | None = field(
         default=None, metadata=bounded(0.0, 1.0))
 
@@ -151,10 +152,11 @@ class Scenario:
         if self.other_motion is not None and self.scene.other_hand != "moving":
             raise ScenarioError(f"{self.name}: an [other_motion] table needs scene.other_hand = "
                                 f"\"moving\", got {self.scene.other_hand!r}")
-        path = self.motion.path
-        if path is not None and len(path) < self.frames:
-            raise ScenarioError(f"{self.name}: 'motion.path' has {len(path)} points, fewer than "
-                                f"the {self.frames} frames")
+        for key, motion in (("motion", self.motion), ("other_motion", self.other_motion)):
+            path = None if motion is None else motion.path
+            if path is not None and len(path) < self.frames:
+                raise ScenarioError(f"{self.name}: '{key}.path' has {len(path)} points, fewer "
+                                    f"than the {self.frames} frames")
         bg = self.scene.background
         if bg not in ("office", "plain") and not bg.startswith("photo:"):
             raise ScenarioError(f"{self.name}: 'scene.background' must be 'office', 'plain' or "

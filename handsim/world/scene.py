@@ -21,9 +21,10 @@ from handsim.world.hand_dimensions import FOREARM, HAND_CENTRE_FROM_WRIST, UPPER
 from handsim.world.hand_drive import HandDrive
 from handsim.world.lighting import LightingTimeline
 from handsim.world.mirror import mirror_angles, mirror_points, mirrored_layout
-from handsim.world.other_hand import other_hand_drive
+from handsim.world.other_hand import other_hand_drive, own_stream
 from handsim.world.plate_track import HAND_PER_FACE_BOX, PlateTrack, plate_index, seated_shoulder
-from handsim.world.rig import FINGER_HZ, HandPose, Rig, unit, within_reach
+from handsim.world.reach import unit, within_reach
+from handsim.world.rig import FINGER_HZ, HandPose, Rig
 from handsim.world.scenario import REPLAY, Scenario
 
 #: Physics sub-steps per frame (240 Hz at 30 fps keeps the finger springs stable).
@@ -35,6 +36,8 @@ FACE_Y_FRACTION, FACE_Y_JITTER_PX = 0.30, 12.0
 #: drawn face's height, and its centre's drop below the face centre in face heights (median of
 #: 20 drawn heads, 7 scenarios x 3 seeds: 0.82 +/- 0.06 and 0.05 +/- 0.03).
 FINDER_BOX_PER_FACE, FINDER_BOX_DROP = 0.82, 0.05
+#: A replayed other hand is in front of the target all the clip from this ``front`` share on.
+FRONT_FROM = 0.5
 #: The wrist target stays inside this fraction of the arm's reach.
 REACH_FRACTION = 0.97
 MIN_REACH_FACTOR = 1.15  # and at least this much beyond the folded arm's |forearm - upper arm|
@@ -124,19 +127,12 @@ class Scene:
         far = REACH_FRACTION * (UPPER_ARM + FOREARM) * L
         mirror = scenario.scene.target == "left"  # the target is the left hand
         axis = float(self.layout.face_hand_m[0])  # a left arm is a right one mirrored here
+        if mirror and scenario.scene.shoulder is not None:  # given for the target's (left) arm
+            self.layout = mirrored_layout(self.layout, axis)  # the rig's frame: a right arm's
         base = self.layout  # the other arm's, before a replay seats this one
         if motion.kind == REPLAY:
-            wrist, roll = replay.wrist_and_roll(motion, n, SUBSTEPS, dt, rng)
-            k1 = scenario.camera.distortion  # the path is where the lens shows the wrist
-            if k1:
-                wrist = undistort(wrist, k1, self.camera.width, self.camera.height)
-            wrist = self.camera.unproject(wrist, self.layout.hand_depth_m)
-            if mirror:  # the rig's own frame: a right arm's
-                wrist, roll = mirror_points(wrist, axis), mirror_angles(roll)
-            if scenario.scene.shoulder is None:  # seat the arm where it reaches the path
-                self.layout = _moved_arm(self.layout, replay.reaching_pivot(
-                    wrist, self.layout.pivot_hand_m, near, far, roll,
-                    (UPPER_ARM * L, FOREARM * L)))
+            wrist, roll = self._replayed(motion, n, rng, axis if mirror else None)
+            self.layout = self._seated(self.layout, wrist, roll, (near, far))
         else:
             face = self._face_path(n)  # the paths go about the face, seen in the mirror
             centre = (mirror_points(face, axis) if mirror else face) + trajectory.hand_path(
@@ -160,7 +156,7 @@ class Scene:
         self.other = None  # the other hand's drive, and where its arm is drawn from
         if scenario.scene.other_hand != "off":
             self.other, self.other_layout, self._front = self._other_hand(
-                base, (near, far), axis, not mirror, rng)
+                base, (near, far), axis, not mirror, own_stream(rng))
         self.frame = 0
 
     @property
@@ -212,30 +208,46 @@ class Scene:
                                 self._face_path(n), lap_y, base, reach, axis, mirrored,
                                 self.fps, SUBSTEPS, rng)
 
-    def _other_replay(self, motion, base: Layout, reach: tuple[float, float], axis: float,
-                      mirrored: bool, rng: np.random.Generator
-                      ) -> tuple[HandDrive, Layout, np.ndarray]:
-        """The other hand replayed as the target is (``other_motion.kind = "replay"``), its
-        arm seated where it reaches the path, in front of the target or behind it throughout."""
-        L, n = self.scenario.person.hand_length_m, len(self.drive.wrist_targets)
+    def _replayed(self, motion, n: int, rng: np.random.Generator, axis: float | None
+                  ) -> tuple[np.ndarray, np.ndarray]:
+        """A replayed path's (n, 2) wrist [m] and (n,) palm angles in the rig's frame (a right
+        arm's: reflected about ``axis`` for a left hand). The path is where the lens shows the
+        wrist."""
         wrist, roll = replay.wrist_and_roll(motion, n, SUBSTEPS, 1.0 / (self.fps * SUBSTEPS), rng)
         k1 = self.scenario.camera.distortion
         if k1:
             wrist = undistort(wrist, k1, self.camera.width, self.camera.height)
         wrist = self.camera.unproject(wrist, self.layout.hand_depth_m)
-        if mirrored:
+        if axis is not None:
             wrist, roll = mirror_points(wrist, axis), mirror_angles(roll)
-        pivot = base.pivot_hand_m
-        if self.scenario.scene.shoulder is None:
-            pivot = replay.reaching_pivot(wrist, pivot, *reach, roll, (UPPER_ARM * L, FOREARM * L))
-        layout, wrist = _moved_arm(base, pivot), within_reach(wrist, pivot, *reach)
+        return wrist, roll
+
+    def _seated(self, layout: Layout, wrist: np.ndarray, roll: np.ndarray,
+                reach: tuple[float, float]) -> Layout:
+        """``layout`` with the arm seated where it reaches a replayed path with the wrist within
+        its limit (unless ``scene.shoulder`` places it)."""
+        if self.scenario.scene.shoulder is not None:
+            return layout
+        L = self.scenario.person.hand_length_m
+        return _moved_arm(layout, replay.reaching_pivot(wrist, layout.pivot_hand_m, *reach, roll,
+                                                        (UPPER_ARM * L, FOREARM * L)))
+
+    def _other_replay(self, motion, base: Layout, reach: tuple[float, float], axis: float,
+                      mirrored: bool, rng: np.random.Generator
+                      ) -> tuple[HandDrive, Layout, np.ndarray]:
+        """The other hand replayed as the target is (``other_motion.kind = "replay"``), in
+        front of the target or behind it throughout (``other_motion.front``)."""
+        L, n = self.scenario.person.hand_length_m, len(self.drive.wrist_targets)
+        wrist, roll = self._replayed(motion, n, rng, axis if mirrored else None)
+        layout = self._seated(base, wrist, roll, reach)
+        wrist = within_reach(wrist, layout.pivot_hand_m, *reach)
         postures = replay.posture_names(motion.curl) if motion.curl is not None else \
             [(0, motion.posture)]
-        rig = Rig(L, pivot, wrist[0], float(roll[0]), self.fps, SUBSTEPS,
+        rig = Rig(L, layout.pivot_hand_m, wrist[0], float(roll[0]), self.fps, SUBSTEPS,
                   FINGER_HZ if motion.curl is None else replay.CURL_HZ)
         drive = HandDrive(rig, wrist, roll, postures, motion.curl, axis if mirrored else None)
         return (drive, mirrored_layout(layout, axis) if mirrored else layout,
-                np.full(n, motion.front >= 0.5))
+                np.full(n, motion.front >= FRONT_FROM))
 
     def _face_path(self, n: int) -> np.ndarray:
         """The face centre in the hand plane [m] at each of ``n`` sub-steps: at rest, or where

@@ -12,6 +12,8 @@ from handsim.errors import ScenarioError
 from handsim.world.config import bounded, check_fields, one_of
 from handsim.world.posture import POSTURES
 
+#: A replayed palm direction's bounds [deg]: two turns either way.
+ROLL_LIMIT_DEG = 720.0
 #: ``scene.other_hand``: the other hand left out, held still in view, or moving.
 OTHER_HAND_MODES = ("off", "still", "moving")
 #: ``other_motion.kind``: what the other hand does while raised (see :class:`OtherMotion`), or
@@ -104,9 +106,9 @@ class SceneConfig:
     plate: str | None = None
     plate_frames: tuple[int, int] | None = field(default=None,
                                                  metadata=bounded(0, 10**7, ordered=True))
-    #: Where the face finder's box [x, y, w, h] and the arm's shoulder [x, y] lie [px, in
-    #: 640x480]: over a plate, in place of the faces found; in the drawn room, the user's head
-    #: is drawn there at the size that makes the finder find that box.
+    #: Where the face finder's box [x, y, w, h] and the target arm's shoulder [x, y] lie [px,
+    #: in 640x480]: over a plate, in place of the faces found; in the drawn room, the user's
+    #: head is drawn there at the size that makes the finder find that box.
     face_box: tuple[float, float, float, float] | None = field(default=None,
                                                                metadata=bounded(0, 10**4))
     shoulder: tuple[float, float] | None = field(default=None, metadata=bounded(-10**4, 10**4))
@@ -156,7 +158,8 @@ class OtherMotion:
                                                                                ordered=True))
     path: tuple[tuple[float, float], ...] | None = field(default=None,
                                                          metadata=bounded(-10**4, 10**4))
-    roll_deg: tuple[float, ...] | None = field(default=None, metadata=bounded(-720, 720))
+    roll_deg: tuple[float, ...] | None = field(
+        default=None, metadata=bounded(-ROLL_LIMIT_DEG, ROLL_LIMIT_DEG))
     curl: tuple[tuple[float, float, float, float, float], ...] | None = field(
         default=None, metadata=bounded(0.0, 1.0))
 

@@ -31,6 +31,7 @@ import numpy as np
 from handsim.errors import HandsimError
 from handsim.eval.fidelity.meter import pool
 from handsim.eval.fidelity.proportions import read_landmark_rows
+from handsim.eval.formats.hands_csv import FOUND_SHARE
 from handsim.world.anatomy import CHAINS
 
 #: Index MCP and little MCP (landmarks 5, 17): the palm's width across the knuckles.
@@ -47,10 +48,6 @@ ONSET_WINDOW = 2
 #: this many frames (a detector loses one of two touching hands for a frame or two); after a
 #: longer gap it cannot be told whether the overlap is new, and none is counted.
 MAX_GAP = 5
-#: [share of the 21 keypoints] a simulated hand counts as found where at least this share of
-#: its keypoints is visible: a detector finds a hand when most of it shows (the real clips'
-#: hands resting partly out of view at the bottom edge are never found).
-FOUND_SHARE = 0.5
 #: [fps] a clip's rate when no video beside its landmark file says otherwise (a webcam's).
 DEFAULT_FPS = 30.0
 #: Videos looked for beside NAME.hands.csv for its rate.

@@ -4,7 +4,8 @@ The layout of the real two-hand clips (``frame,hand,detected,score,x0,y0,...,x20
 rows a frame, ``hand`` ``A`` then ``B``; the 21 landmarks in MediaPipe's order [px]; empty
 fields where ``detected`` is 0), so simulated and real clips are read alike. In a rendered clip
 ``A`` is the user's right hand (the image's left at rest) and ``B`` the left; ``detected`` is 1
-where any of that hand is in view and ``score`` its visible fraction. ``handtrack render``
+where at least FOUND_SHARE of that hand's keypoints are visible, and ``score`` is its visible
+fraction. ``handtrack render``
 writes one beside the truth CSV whenever the scenario shows the other hand.
 """
 
@@ -18,6 +19,10 @@ HANDS_HEADER = ("frame", "hand", "detected", "score",
                 *(f"{c}{k}" for k in range(21) for c in ("x", "y")))
 #: The hands' names, the user's right hand first.
 HAND_IDS = ("A", "B")
+#: [share of the 21 keypoints] a simulated hand counts as found (``detected``) where at least
+#: this share of its keypoints is visible: a detector finds a hand when most of it shows (the
+#: real clips' hands resting partly out of view at the bottom edge are never found).
+FOUND_SHARE = 0.5
 
 
 def hands_path(truth: Path) -> Path:
@@ -31,13 +36,13 @@ def hands_path(truth: Path) -> Path:
 def hands_rows(frame: int, info: dict, target: str) -> list[list[str]]:
     """The two rows of ``frame`` from an env's ``info``; ``target`` is the scenario's
     ``scene.target`` (``"right"``: the target is ``A``)."""
-    mine = _row(frame, info["hand_keypoints"], info["hand_visible_fraction"])
-    other = _row(frame, info["other_hand_keypoints"], info["other_hand_visible_fraction"])
+    mine, other = (_row(frame, info[f"{p}keypoints"], info[f"{p}keypoints_visible"],
+                        info[f"{p}visible_fraction"]) for p in ("hand_", "other_hand_"))
     right, left = (mine, other) if target == "right" else (other, mine)
     return [[row[0], hand, *row[1:]] for hand, row in zip(HAND_IDS, (right, left), strict=True)]
 
 
-def _row(frame: int, keypoints: np.ndarray, visible: float) -> list[str]:
-    if visible <= 0 or not np.all(np.isfinite(keypoints)):
+def _row(frame: int, keypoints: np.ndarray, seen: np.ndarray, visible: float) -> list[str]:
+    if np.mean(seen) < FOUND_SHARE or not np.all(np.isfinite(keypoints)):
         return [str(frame), "0", "", *([""] * 42)]
     return [str(frame), "1", f"{visible:.6g}", *(f"{v:.2f}" for v in np.ravel(keypoints))]

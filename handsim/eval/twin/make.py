@@ -28,6 +28,7 @@ from handsim.world.chromaticity import REGION_TINT, skin_locus_mask
 from handsim.world.posture import curl_vector
 from handsim.world.rig import Rig
 from handsim.world.scenario import load_people
+from handsim.world.settings import ROLL_LIMIT_DEG
 
 #: Every twin replays with this seed (the clip's randomness is its own: only the room's
 #: texture, noise and the like are drawn).
@@ -162,7 +163,7 @@ def _motion(clip: RealClip, hand: SimulatedHand, notes: list[str], left: bool = 
         return motion
     curl = fit.curls(fit.finger_measures(lm), hand.levels, hand.measures)
     roll = other.roll_deg(lm, curl, hand, left)
-    motion["roll_deg"] = np.clip(roll, -720.0, 720.0).tolist()
+    motion["roll_deg"] = np.clip(roll, -ROLL_LIMIT_DEG, ROLL_LIMIT_DEG).tolist()
     motion["curl"] = curl.tolist()
     return motion
 

@@ -17,13 +17,14 @@ import numpy as np
 
 from handsim.eval.twin import fit
 from handsim.world.camera import FRAME_H
+from handsim.world.other_hand import LAP_BELOW_L
+from handsim.world.settings import ROLL_LIMIT_DEG
 
 #: Fewer frames with the other hand found than this: the twin draws no other hand.
 MIN_FOUND = 10
-#: A gap between sightings this short [frames] is bridged; a longer one is the hand lowered.
+#: A gap between sightings this short [frames] is bridged; a longer one is the hand lowered
+#: (its wrist LAP_BELOW_L hand lengths below the frame, as a simulated lowered hand's centre).
 BRIDGE_FRAMES = 5
-#: Lowered, the wrist lies this many hand lengths below the frame's bottom edge.
-LAP_BELOW_LENGTHS = 0.7
 
 
 @dataclass(frozen=True)
@@ -60,7 +61,7 @@ def lowered_path(wrist: np.ndarray, length_px: float) -> np.ndarray:
         while end < n and unseen[end]:
             end += 1
         if end - k > BRIDGE_FRAMES or k == 0 or end == n:
-            out[k:end, 1] = FRAME_H + LAP_BELOW_LENGTHS * length_px
+            out[k:end, 1] = FRAME_H + LAP_BELOW_L * length_px
         k = end
     return out
 
@@ -102,5 +103,5 @@ def other_hand(clip, hand, length_px: float, notes: list[str]) -> OtherHand | No
                   clip.landmarks, lm) else 0.0}
     roll = roll_deg(lm, curl, hand, left)
     if roll is not None:
-        motion["roll_deg"] = np.clip(roll, -720.0, 720.0).tolist()
+        motion["roll_deg"] = np.clip(roll, -ROLL_LIMIT_DEG, ROLL_LIMIT_DEG).tolist()
     return OtherHand({"other_hand": "moving", "target": "right" if left else "left"}, motion)

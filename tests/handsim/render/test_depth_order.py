@@ -37,25 +37,27 @@ def _overlapping(info) -> bool:
                 and a[1] < b[1] + b[3] and b[1] < a[1] + a[3])
 
 
+def _inside(box) -> bool:
+    x, y, w, h = box
+    return bool(w and x > 0 and y > 0 and x + w < 640 and y + h < 480)
+
+
 @pytest.mark.parametrize("front", [1.0, 0.0])
 def test_the_hand_behind_loses_what_the_hand_in_front_covers(short, front):
     scenario = _two(short("quick/001", frames=150), dataclasses.replace(CROSSING, front=front))
-    seen = 0
+    ahead, behind = ("other_hand_", "hand_") if front else ("hand_", "other_hand_")
+    hidden = 0
     for env, _, info in _frames(scenario, 150):
         mask, label = env.ground_truth()
         other = env.other_hand_mask()
         assert not (mask & other).any()  # a pixel shows one hand at most
         assert np.array_equal(label == HAND, mask) and np.array_equal(label == OTHER_HAND, other)
-        if _overlapping(info) and (mask.sum() + other.sum()) > 0:
-            behind = "hand_visible_fraction" if front else "other_hand_visible_fraction"
-            ahead = "other_hand_visible_fraction" if front else "hand_visible_fraction"
-            if info[behind] < 0.95:
-                seen += 1
-                assert info[ahead] > info[behind] - 1e-9 or info[ahead] == 1.0
-                hidden = ~info["hand_keypoints_visible" if front else
-                                "other_hand_keypoints_visible"]
-                assert hidden.any() or info[behind] > 0.8
-    assert seen >= 3  # the crossings did hide the hand behind
+        if _overlapping(info) and _inside(info[f"{ahead}bbox"]):
+            assert info[f"{ahead}visible_fraction"] == 1.0  # nothing hides the hand in front
+        if _overlapping(info) and _inside(info[f"{behind}bbox"]) \
+                and info[f"{behind}visible_fraction"] < 1.0:
+            hidden += 1  # the hand behind, inside the frame, yet partly hidden
+    assert hidden >= 3
 
 
 def test_without_the_other_hand_info_has_no_other_hand_keys(short):

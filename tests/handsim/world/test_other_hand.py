@@ -5,10 +5,13 @@ from __future__ import annotations
 
 import dataclasses
 
+import cv2
 import numpy as np
 import pytest
 
+from handsim.env import HandTrackingEnv
 from handsim.errors import ScenarioError
+from handsim.render.labels import BACKGROUND, FACE_SKIN, OTHER_SKIN
 from handsim.world.mirror import mirror_pose
 from handsim.world.other_hand import Places, other_hand_plan
 from handsim.world.sampling import sample_scenario
@@ -52,6 +55,27 @@ def test_mirroring_twice_gives_the_pose_back(short):
     assert back.palm_angle == pytest.approx(pose.palm_angle) and back.handedness == 1
 
 
+def test_adding_or_changing_the_other_hand_leaves_the_room_as_it_was(short):
+    """Frames with and without the other hand, or with it doing otherwise, differ only where
+    a hand or arm is drawn (and its anti-aliased edge): the room, the user and the noise are
+    the same."""
+    base = short("quick/001", frames=8)
+    runs = [base, _two(base, "still"), _two(base, motion=OtherMotion(in_view=0.9, kind="meet"))]
+    frames = []
+    for scenario in runs:
+        env = HandTrackingEnv(scenario)
+        obs, _ = env.reset(seed=4)
+        for _ in range(5):
+            obs, *_ = env.step(np.array([320, 240], np.float32))
+        label = env.ground_truth()[1]
+        free = np.isin(label, (BACKGROUND, FACE_SKIN, OTHER_SKIN)).astype(np.uint8)
+        frames.append((obs, cv2.erode(free, np.ones((5, 5), np.uint8)).astype(bool)))
+    (first, free), *rest = frames
+    for obs, still in rest:
+        both = free & still
+        assert both.mean() > 0.5 and np.array_equal(first[both], obs[both])
+
+
 def test_adding_the_other_hand_leaves_the_target_s_motion_as_it_was(short):
     one = Scene(short("quick/011", frames=40), np.random.default_rng(3))
     two = Scene(_two(short("quick/011", frames=40)), np.random.default_rng(3))
@@ -79,11 +103,22 @@ def _plan(motion, n=3000, dt=1 / 240, seed=0):
                            np.random.default_rng(seed)), target
 
 
-def test_the_other_hand_is_raised_for_its_share_of_the_clip():
-    for share in (0.3, 0.7):
-        plan, _ = _plan(OtherMotion(in_view=share, kind="cross"))
-        raised = plan.centre[:, 1] > -0.8 + 1e-9
-        assert share <= raised.mean() <= share + 0.12  # the raise and the lowering included
+def _in_view_share(short, in_view: float) -> float:
+    """The share of frames any of the other hand's keypoints is inside the picture."""
+    scene = Scene(_two(short("quick/001", frames=300), motion=OtherMotion(in_view=in_view)),
+                  np.random.default_rng(2))
+    seen = []
+    for _ in range(299):
+        px = scene.camera.project(scene.other.pose.keypoints(), scene.layout.hand_depth_m)
+        seen.append(bool(((px >= 0) & (px < (640, 480))).all(1).any()))
+        scene.advance()
+    return float(np.mean(seen))
+
+
+def test_the_other_hand_is_raised_for_its_share_of_the_clip(short):
+    shares = [_in_view_share(short, v) for v in (0.0, 0.3, 0.6, 1.0)]
+    assert shares[0] == 0 and shares[-1] == 1.0
+    assert 0.15 < shares[1] < 0.3 + 1e-9 and 0.45 < shares[2] < 0.6 + 1e-9, shares
 
 
 def test_crossings_reach_the_target_s_far_side_and_meetings_stop_beside_it():
