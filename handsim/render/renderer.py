@@ -127,16 +127,15 @@ class Renderer:
         if self.other_arm is None:
             return self._draw(self.arm, frame, sc.pose, blur_px, offset, gains)
         other_blur = tuple(sc.image_velocity(sc.other) * sc.camera_state()[0])
-        if sc.other_in_front:
-            mine = self._draw(self.arm, frame, sc.pose, blur_px, offset, gains)
-            other = self._draw(self.other_arm, frame, sc.other.pose, other_blur, offset, gains)
-            mine = occlude(mine, other)
-        else:
-            other = self._draw(self.other_arm, frame, sc.other.pose, other_blur, offset, gains)
-            mine = self._draw(self.arm, frame, sc.pose, blur_px, offset, gains)
-            other = occlude(other, mine)
-        self.other_truth = other
-        return mine
+        layers = ((self.arm, sc.pose, blur_px), (self.other_arm, sc.other.pose, other_blur))
+        back, front = (0, 1) if sc.other_in_front else (1, 0)  # drawn back to front
+        drawn = {}
+        for k in (back, front):
+            arm, pose, blur = layers[k]
+            drawn[k] = self._draw(arm, frame, pose, blur, offset, gains)
+        drawn[back] = occlude(drawn[back], drawn[front])
+        self.other_truth = drawn[1]
+        return drawn[0]
 
     def _draw(self, arm: ArmLayer, frame, pose, blur_px, offset, gains) -> LayerTruth:
         truth = arm.draw(frame, pose, blur_px, offset, gains)

@@ -169,9 +169,9 @@ def apply_factors(data: dict, factors: Mapping[str, Any], where: str) -> dict:
     replayed = isinstance(motion, dict) and motion.get("kind") == "replay"
     other = data.get("other_motion")
     other_replayed = isinstance(other, dict) and other.get("kind") == "replay"
-    for name in (*PATH_FACTORS, *OTHER_HAND_FACTORS):
-        if (replayed and name in PATH_FACTORS or other_replayed and name in OTHER_HAND_FACTORS
-                ) and name in values:
+    refused = (PATH_FACTORS if replayed else ()) + (OTHER_HAND_FACTORS if other_replayed else ())
+    for name in refused:
+        if name in values:
             raise ScenarioError(f"{where}: factor '{name}' cannot apply to a replayed motion "
                                 "(its path is given frame by frame); vary another factor")
     for name in ORDER:

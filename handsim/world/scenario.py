@@ -22,7 +22,15 @@ from handsim.errors import ScenarioError
 from handsim.world.chromaticity import SKIN_LOCUS_G, SKIN_LOCUS_R, chromaticity, in_skin_locus
 from handsim.world.config import bounded, build, check_fields, one_of
 from handsim.world.factors import apply_factors
-from handsim.world.settings import ROLL_LIMIT_DEG, CameraConfig, Lighting, OtherMotion, SceneConfig
+from handsim.world.settings import (
+    REPLAY,
+    ROLL_LIMIT_DEG,
+    CameraConfig,
+    Lighting,
+    OtherMotion,
+    SceneConfig,
+    check_replay,
+)
 
 #: Peak hand speed of each movement [m/s]. Slow: a hand drifting past the face in 1-3 s, the
 #: paper's slow videos; quick: a sweeping wave or a fast point, as fast in hand widths a frame
@@ -36,8 +44,6 @@ SPEED_SPREAD = 0.1
 
 POSTURES = ("open", "spread", "relaxed", "fist", "point", "pinch", "thumb_up")
 MOTIONS = ("across_face", "around_face", "free")
-#: A path given frame by frame (``motion.path``): a twin of a real clip, never drawn at random.
-REPLAY = "replay"
 SUITES = ("quick", "table1", "extra", "two_hands")
 #: The largest seed (numpy's legacy seed range, which every seed here keeps to).
 MAX_SEED = 2**31 - 1
@@ -103,16 +109,7 @@ class Motion:
 
     def __post_init__(self) -> None:
         check_fields(self)
-        if (self.kind == REPLAY) != (self.path is not None):
-            raise ScenarioError("'motion.path' (the wrist at every frame) goes with "
-                                "motion.kind = \"replay\", and only with it")
-        n = None if self.path is None else len(self.path)
-        for key in ("roll_deg", "curl"):
-            given = getattr(self, key)
-            if given is not None and len(given) != n:
-                raise ScenarioError(f"'motion.{key}' needs one entry per entry of motion.path "
-                                    f"({n}), got {len(given)}" if n else
-                                    f"'motion.{key}' goes with motion.kind = \"replay\"")
+        check_replay(self, "motion")
 
     @property
     def speed_class(self) -> str:

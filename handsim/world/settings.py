@@ -14,11 +14,14 @@ from handsim.world.posture import POSTURES
 
 #: A replayed palm direction's bounds [deg]: two turns either way.
 ROLL_LIMIT_DEG = 720.0
+#: ``motion.kind`` and ``other_motion.kind`` of a path given frame by frame (a twin of a real
+#: clip), never drawn at random.
+REPLAY = "replay"
 #: ``scene.other_hand``: the other hand left out, held still in view, or moving.
 OTHER_HAND_MODES = ("off", "still", "moving")
 #: ``other_motion.kind``: what the other hand does while raised (see :class:`OtherMotion`), or
 #: "replay": its path given frame by frame.
-OTHER_KINDS = ("cross", "meet", "face", "mixed", "replay")
+OTHER_KINDS = ("cross", "meet", "face", "mixed", REPLAY)
 
 
 @dataclass(frozen=True)
@@ -165,11 +168,20 @@ class OtherMotion:
 
     def __post_init__(self) -> None:
         check_fields(self)
-        if (self.kind == "replay") != (self.path is not None):
-            raise ScenarioError("'other_motion.path' (the other wrist at every frame) goes with "
-                                "other_motion.kind = \"replay\", and only with it")
-        for key in ("roll_deg", "curl"):
-            given = getattr(self, key)
-            if given is not None and (self.path is None or len(given) != len(self.path)):
-                raise ScenarioError(f"'other_motion.{key}' needs other_motion.path and one entry "
-                                    "per entry of it")
+        check_replay(self, "other_motion")
+
+
+def check_replay(motion, table: str) -> None:
+    """A motion table's replay keys (``motion`` or ``other_motion``): ``path`` goes with
+    ``kind = "replay"`` and only with it; ``roll_deg`` and ``curl`` with it, one entry per
+    entry of it."""
+    if (motion.kind == REPLAY) != (motion.path is not None):
+        raise ScenarioError(f"'{table}.path' (the wrist at every frame) goes with "
+                            f"{table}.kind = \"replay\", and only with it")
+    n = None if motion.path is None else len(motion.path)
+    for key in ("roll_deg", "curl"):
+        given = getattr(motion, key)
+        if given is not None and len(given) != n:
+            raise ScenarioError(f"'{table}.{key}' needs one entry per entry of {table}.path "
+                                f"({n}), got {len(given)}" if n else
+                                f"'{table}.{key}' goes with {table}.kind = \"replay\"")
