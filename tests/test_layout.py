@@ -21,6 +21,9 @@ FORBIDDEN = {
     "handsim.eval.scoring": ("handsim.eval.bench", "handsim.eval.fidelity", "handsim.eval.live"),
     "tracker": ("handsim",),
 }
+#: What a layer may import of a layer it must not: the face cascade, a vision utility that
+#: imports nothing but OpenCV and scikit-image, serves the trackers and the simulator's inputs.
+SHARED = {"handsim.io": ("tracker.face",)}
 
 
 def _modules() -> dict[str, Path]:
@@ -69,8 +72,12 @@ def _within(module: str, layer: str) -> bool:
 def test_lower_layers_never_import_higher_ones(layer):
     bad = [f"{m} imports {t}" for m, targets in _graph().items() if _within(m, layer)
            for t in targets for f in FORBIDDEN[layer]
-           if _within(t, f) and not _within(t, layer)]
+           if _within(t, f) and not _within(t, layer) and t not in SHARED.get(layer, ())]
     assert not bad, bad
+
+
+def test_the_shared_face_cascade_imports_nothing_of_its_package():
+    assert _graph()["tracker.face"] == set()
 
 
 def test_no_import_circles():

@@ -33,6 +33,11 @@ face. Each frame here:
    agree, the hue-saturation model is blended (``learn_rate``) with one learnt from the pixels
    around the hand group's features only: it follows the light without learning the face.
 
+6. **The face, an obstacle** (:mod:`tracker.face`; the paper's obstacle avoidance, eq. 3):
+   the face's box, searched every ``face_every`` frames, is where still skin weighs
+   ``face_floor`` (nothing) in L, so particles and re-detection never take a still face; a flock
+   on the face leads unless moving skin is likelier at the particles (the hand leaving it).
+
 Two hands: the particles lead only from a stuck or lost flock (a second, moving hand beside a
 still tracked one has the likelier window). One parameter set for all suites and clips; each
 value in :class:`~tracker.guided_params.GuidedParams` says where it comes from (what was
@@ -47,7 +52,7 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from tracker import colour, flock, klt, likelihood, particles, subflock
+from tracker import colour, face, flock, klt, likelihood, particles, subflock
 from tracker.api import Tracker, TrackResult, box_around
 from tracker.guided_params import GuidedParams
 from tracker.recovery import Recovery
@@ -77,6 +82,8 @@ class Guided(Recovery, Tracker):
         self.model = colour.learn_hue_sat(frame, box)
         self.gray = cv2.cvtColor(frame, cv2.COLOR_RGB2GRAY)
         self.frames = self.frames_lost = 0
+        self.faces = face.FaceWatch(p.face_every, p.face_hold)
+        self._face(self.faces.start(frame))
         self._found(frame, np.array([x + w / 2, y + h / 2]))
         self.skin0 = max(self._skin_share(frame, self.out), 1e-6)
         return self._result(False)
@@ -110,6 +117,7 @@ class Guided(Recovery, Tracker):
     def _update(self, frame: np.ndarray) -> TrackResult:
         prev, self.gray = self.gray, cv2.cvtColor(frame, cv2.COLOR_RGB2GRAY)
         self.frames += 1
+        self._face(self.faces.update(frame))
         if self.lost:
             return self._redetect(frame, prev)
         predicted = self.out + self.vel
@@ -117,7 +125,7 @@ class Guided(Recovery, Tracker):
             self.exited, self.entering = True, None
         if self.exited and self._reenter(frame, prev):
             return self._result(False)
-        L, origin = self._map(frame, prev, predicted)
+        L, skin, moving, origin = self._map(frame, prev, predicted)
         integrals = likelihood.moment_integrals(L)
         integral = integrals[..., 0]
         pf_centre = self._particles(L, origin, integrals)
@@ -132,15 +140,26 @@ class Guided(Recovery, Tracker):
         # it just crossed): then the likelier leads.
         stuck = fl is not None and subflock.stuck(fl[0] - self.out, self.vel,
                                                    self.p.fast_factor * self.span)
+        on_face = fl is not None and bool(face.inside(fl[0], self.face_region)[0])
         margin = self.p.stuck_margin if stuck else self.p.flock_margin
-        if fl is not None and flock_rho + margin >= pf_rho:
+        flock_leads = fl is not None and flock_rho + margin >= pf_rho
+        if on_face and not stuck:
+            # A flock on the face holds unless the hand's own motion says otherwise:
+            # moving skin (skin x motion) likelier at the particles than at the flock. A hand
+            # still over the face keeps its flock; a hand leaving it takes the track along.
+            moved = likelihood.window_means(cv2.integral(skin * moving, sdepth=cv2.CV_64F),
+                                            self._to_map(at, origin), window)
+            flock_leads = bool(moved[1] + self.p.stuck_margin >= moved[0])
+        if flock_leads:
             out, pts, labels, hand, centres = fl
             # A hand cut by the frame's edge hugs it: the window's far side, beyond the edge,
             # is lost, and its skin centroid would lie toward the wrist. There the step is
             # taken in the window's half against the edge.
             centre, size = likelihood.edge_window(out, self.size, frame.shape[:2])
             local = self._to_map(centre, origin)[0]
-            for _ in range(self.p.recentre):
+            # Over the face, skin is no guide to the hand's centre (the face's, still, weighs
+            # nothing in L and the forearm's below it does): the flock's median stands.
+            for _ in range(0 if on_face else self.p.recentre):
                 local = likelihood.window_centroid(L, local, size / self.scale)
             out = local * self.scale + origin
             best = max(flock_rho, pf_rho)
@@ -153,7 +172,9 @@ class Guided(Recovery, Tracker):
             out, best, pts = pf_centre, pf_rho, self.points
             strays = np.ones(len(pts), bool)
             groups, on_hand = np.zeros(len(pts), np.intp), pts[:0]
-        if best < self.p.lost_below:
+        # A hand held still over the face is where its flock is: the face's still skin,
+        # weightless in L, is no sign of a loss.
+        if best < self.p.lost_below and not (on_face and flock_leads):
             # Out of the frame the hand comes back only through its edge (:meth:`_reenter`):
             # re-detection, which takes still skin, would take what lies at the exit.
             self.lost = not self.exited
@@ -183,18 +204,31 @@ class Guided(Recovery, Tracker):
         hi = np.minimum(hi, predicted + 2 * reach)
         x0, y0 = np.clip(np.floor(lo), 0, (W - s, H - s)).astype(int)
         x1, y1 = np.clip(np.ceil(hi), (x0 + s, y0 + s), (W, H)).astype(int)
-        return self._likelihood(frame, prev, (x0, y0, x1, y1)), np.array([x0, y0], np.float64)
+        return (*self._maps(frame, prev, (x0, y0, x1, y1)), np.array([x0, y0], np.float64))
 
     def _likelihood(self, frame: np.ndarray, prev: np.ndarray, region,
                     floor: float | None = None) -> np.ndarray:
+        return self._maps(frame, prev, region, floor)[0]
+
+    def _maps(self, frame: np.ndarray, prev: np.ndarray, region, floor: float | None = None
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """L on ``region`` (x0, y0, x1, y1), every ``scale``-th pixel, still skin weighing
+        ``floor`` (``motion_floor`` by default) and ``face_floor`` on the face; and the skin
+        and motion maps it is made of."""
         x0, y0, x1, y1 = region
         s = self.scale
         rgb, gray, before = (likelihood.every(im[y0:y1, x0:x1], s)
                              for im in (frame, self.gray, prev))
         skin = self.model.backproject(rgb).astype(np.float32) / 255.0
-        return likelihood.skin_motion(skin, gray, before, self.p.motion_threshold,
-                                      self.p.motion_floor if floor is None else floor,
-                                      self.spread)
+        moving = likelihood.motion_mask(gray, before, self.p.motion_threshold, self.spread)
+        floor = self.p.motion_floor if floor is None else floor
+        if self.face_region is not None:
+            floor = likelihood.floor_map(skin.shape, floor, self.p.face_floor,
+                                         (self.face_region - (x0, y0, x0, y0)) / s)
+        return likelihood.weigh(skin, moving, floor), skin, moving
+
+    def _face(self, box: np.ndarray | None) -> None:
+        self.face_region = None if box is None else face.face_region(box, self.p.face_grow)
 
     def _to_map(self, xy: np.ndarray, origin: np.ndarray) -> np.ndarray:
         return (np.asarray(xy, np.float64).reshape(-1, 2) - origin) / self.scale
@@ -269,6 +303,7 @@ class Guided(Recovery, Tracker):
 
     def _learn(self, frame: np.ndarray, on_hand: np.ndarray, out: np.ndarray) -> None:
         """Blend in the colour of the pixels around the hand group's KLT-tracked features."""
+        on_hand = on_hand[~face.inside(on_hand, self.face_region)]  # never the face's colour
         if self.frames % self.p.learn_every or len(on_hand) < self.p.min_features:
             return
         new = colour.learn_hue_sat_at(frame, on_hand, 2, box_around(out, *self.size))

@@ -77,6 +77,20 @@ class GuidedParams:
     exit_share: float = rng_field(0.0, 1.0, 0.25, "a window cut by the frame's edge with less "
                                   "than this share of the start's skin: the hand is going out "
                                   "(a fist in an open hand's box, half out, still holds more)")
+    face_every: int = rng_field(1, 10000, 30, "[frames] the face is searched this often (a "
+                                "second at 30 fps), around the last face: a face moves little "
+                                "in a second, and a search costs 4 ms (tracker.face)")
+    face_hold: int = rng_field(0, 1000, 3, "searches a face the cascade misses is held for: "
+                               "a hand over the face hides it from the cascade for a few "
+                               "seconds at most")
+    face_grow: float = rng_field(0.0, 2.0, 0.0, "the face is the cascade's box grown by this x "
+                                 "its size each side; 0: the box itself, brows to mouth, where "
+                                 "skin is the face for certain. Chin and neck are where hands "
+                                 "sign: grown by 0.15 or 0.3, the shared two-hand clips lose "
+                                 "the hand there (docs/tuning.md)")
+    face_floor: float = rng_field(0.0, 1.0, 0.0, "likelihood weight of still skin on the face, "
+                                  "for the particles and re-detection (motion_floor elsewhere): "
+                                  "a face is an obstacle, not a hand; a hand over it moves")
     learn_every: int = rng_field(1, 10000, 5, "[frames] colour update interval")
     learn_rate: float = rng_field(0.0, 1.0, 0.1, "weight of the new colour model in a blend")
     seed: int = sf.seed()

@@ -18,12 +18,37 @@ MOTION_DILATE = np.ones((5, 5), np.uint8)
 
 
 def skin_motion(skin: np.ndarray, gray: np.ndarray, prev: np.ndarray, threshold: float,
-                floor: float, spread: np.ndarray = MOTION_DILATE) -> np.ndarray:
+                floor: float | np.ndarray, spread: np.ndarray = MOTION_DILATE) -> np.ndarray:
     """(h, w) float32 L from a skin map in [0, 1] and two grey crops of the same region;
-    ``spread``: the dilation's structuring element (map px)."""
+    ``floor``: a number or an (h, w) map of it; ``spread``: the dilation's structuring element
+    (map px)."""
+    return weigh(skin, motion_mask(gray, prev, threshold, spread), floor)
+
+
+def motion_mask(gray: np.ndarray, prev: np.ndarray, threshold: float,
+                spread: np.ndarray = MOTION_DILATE) -> np.ndarray:
+    """(h, w) float32, 1 where the grey level changed by more than ``threshold`` since
+    ``prev``, spread by the dilation ``spread``, else 0."""
     moving = cv2.absdiff(gray, prev) > threshold
-    moving = cv2.dilate(moving.astype(np.uint8), spread)
-    return skin * (floor + (1 - floor) * moving.astype(np.float32))
+    return cv2.dilate(moving.astype(np.uint8), spread).astype(np.float32)
+
+
+def weigh(skin: np.ndarray, moving: np.ndarray, floor: float | np.ndarray) -> np.ndarray:
+    """L = skin x (floor + (1 - floor) x moving): still skin weighs ``floor``."""
+    return skin * (floor + (1 - floor) * moving)
+
+
+def floor_map(shape: tuple[int, int], floor: float, inner: float, region: np.ndarray
+              ) -> np.ndarray:
+    """(h, w) float32 weights of still skin: ``floor`` everywhere but ``inner`` inside
+    ``region`` (x0, y0, x1, y1) [map px, rounded outward, clipped]: a per-pixel ``floor`` for
+    :func:`skin_motion`."""
+    out = np.full(shape, floor, np.float32)
+    h, w = shape
+    x0, y0 = np.clip(np.floor(region[:2]), 0, (w, h)).astype(int)
+    x1, y1 = np.clip(np.ceil(region[2:]), 0, (w, h)).astype(int)
+    out[y0:y1, x0:x1] = inner
+    return out
 
 
 def window_means(integral: np.ndarray, centres: np.ndarray, size: np.ndarray) -> np.ndarray:

@@ -3,7 +3,7 @@
 A plate (``[scene] plate``: a video file or a folder of images) replaces the drawn office,
 people, skin object and clutter; the simulated arm and hand are drawn over it with exact truth.
 Each plate frame is fitted to 640x480 (:func:`~handsim.io.video.fit_frame`). The face is found
-by scikit-image's LBP cascade (:mod:`~handsim.io.face_finder`) on every few frames and smoothed
+by scikit-image's LBP cascade (:mod:`~tracker.face`) on every few frames and smoothed
 (:func:`handsim.world.plate_track.smooth_faces`), or given as ``scene.face_box``. From the
 plate, measured once, the hand takes what makes it belong there:
 
@@ -24,12 +24,12 @@ import cv2
 import numpy as np
 
 from handsim.errors import ScenarioError
-from handsim.io.face_finder import FaceCascade
 from handsim.io.frame_stats import temporal_noise
 from handsim.io.video import read_plate
 from handsim.world.chromaticity import REGION_TINT, skin_locus_mask
 from handsim.world.plate_track import PlateTrack, smooth_faces
 from handsim.world.settings import SceneConfig
+from tracker.face import FaceCascade
 
 #: The face is searched every this many seconds of plate (0.08-0.12 s a search), smoothed
 #: between.

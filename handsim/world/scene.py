@@ -32,7 +32,7 @@ SUBSTEPS = 8
 #: Where the user's face sits in the image at rest: fraction of width (jittered) and height.
 FACE_X_FRACTION, FACE_X_JITTER_PX = 0.52, 30.0
 FACE_Y_FRACTION, FACE_Y_JITTER_PX = 0.30, 12.0
-#: The face finder's box (:mod:`handsim.io.face_finder`) on a drawn head: its height over the
+#: The face finder's box (:mod:`tracker.face`) on a drawn head: its height over the
 #: drawn face's height, and its centre's drop below the face centre in face heights (median of
 #: 20 drawn heads, 7 scenarios x 3 seeds: 0.82 +/- 0.06 and 0.05 +/- 0.03).
 FINDER_BOX_PER_FACE, FINDER_BOX_DROP = 0.82, 0.05

@@ -1,5 +1,5 @@
 """The guided flock: the default tracker; per-frame loss and re-detection; straggler groups;
-fast motion; colour that follows the light; a second hand passing."""
+fast motion; colour that follows the light; a second hand passing; the face as an obstacle."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ import numpy as np
 from helpers import DISTRACTOR, START_BOX  # the HTFOA split clip
 
 import tracker
+from tracker import face
 from tracker.api import Tracker
 
 
@@ -120,6 +121,45 @@ def test_a_second_hand_passing_does_not_take_the_track(synthetic):
     assert all(_on_hand(r, m) for r, _, m in results)
 
 
+
+class _Cascade:
+    """A face cascade that always finds ``box`` (the synthetic frames hold no drawn face)."""
+
+    def __init__(self, box) -> None:
+        self.box = box
+
+    def find(self, frame, near=None, everywhere=True):
+        return None if self.box is None else np.array(self.box, float)
+
+
+def test_a_lost_hand_is_not_found_again_on_the_still_face(synthetic, monkeypatch):
+    # A face-sized still skin patch beside a hand that vanishes (hidden) and comes back.
+    # Re-detection takes still skin of the hand's size; the face is an obstacle: its still
+    # skin weighs nothing, so the track waits for the hand instead of taking the face.
+    patch = (330, 60, 470, 240)
+    cascade_box = (330, 60, 140, 180)  # the cascade's box on the patch
+    path = [(200, 300)] * 10 + [(-1000, -1000)] * 30 + [(200, 300)] * 10
+
+    def run(box):
+        monkeypatch.setattr(face, "FaceCascade", lambda: _Cascade(box))
+        t = tracker.make("guided")
+        out = []
+        for k, c in enumerate(path):
+            frame, mask = synthetic.frame(*c, distractor=patch)
+            if k == 0:
+                t.init(frame, synthetic.box(mask))
+                continue
+            out.append((t.update(frame), mask))
+        return out
+
+    with_face = run(cascade_box)
+    assert all(r.lost for r, _ in with_face[10:39])
+    assert all(_on_hand(r, m) and not r.lost for r, m in with_face[-5:])
+    # Without the face known, the same patch is taken for the hand.
+    unknown = run(None)
+    x0, y0, x1, y1 = patch
+    assert any(not r.lost and x0 <= r.centroid[0] < x1 and y0 <= r.centroid[1] < y1
+               for r, _ in unknown[10:39])
 
 
 def test_after_the_hand_left_the_frame_still_skin_nearby_is_not_found_as_it(synthetic):

@@ -20,6 +20,22 @@ def test_still_skin_counts_the_floor_moving_skin_all_of_it():
     assert L[10, 5] == 0.5 and L[10, 35] == 1.0
 
 
+def test_still_skin_on_the_face_weighs_its_own_floor_moving_skin_there_all_of_it():
+    skin = np.ones((20, 40), np.float32)
+    prev = np.zeros((20, 40), np.uint8)
+    gray = prev.copy()
+    gray[:, 30:] = 100
+    floor = likelihood.floor_map(skin.shape, 0.5, 0.0, np.array([20.5, -3.0, 60.0, 10.2]))
+    assert floor[0, 19] == 0.5 and floor[0, 20] == 0.0 and floor[10, 20] == 0.0
+    assert floor[11, 25] == 0.5
+    L = likelihood.skin_motion(skin, gray, prev, threshold=12, floor=floor)
+    assert L[5, 5] == 0.5 and L[5, 25] == 0.0 and L[5, 35] == 1.0 and L[15, 25] == 0.5
+    # A number and a map of it give the same L.
+    plain = likelihood.skin_motion(skin, gray, prev, 12, 0.5)
+    assert np.array_equal(plain, likelihood.skin_motion(skin, gray, prev, 12,
+                                                        np.full(skin.shape, 0.5, np.float32)))
+
+
 @settings(max_examples=40, deadline=None)
 @given(cx=st.floats(-10, 60), cy=st.floats(-10, 40), w=st.integers(1, 30), h=st.integers(1, 30))
 def test_window_means_are_the_mean_of_the_clipped_window(cx, cy, w, h):

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from handsim.io.face_finder import FaceCascade
+from tracker.face import FaceCascade
 
 
 class FaceFinder:

@@ -23,11 +23,11 @@ import numpy as np
 from handsim.errors import HandsimError
 from handsim.eval.scoring import score
 from handsim.eval.scoring.sequence import DEFAULT_CRITERION
-from handsim.io.face_finder import FaceCascade
 from handsim.io.plate import measure_plate
 from handsim.io.video import fit_frame
 from handsim.world.scenario import Scenario
 from tracker.api import check_result
+from tracker.face import FaceCascade
 from tracker.live.status import frame_status
 
 #: The camera's first this many seconds are the plate the hand is matched to.

@@ -17,10 +17,10 @@ import cv2
 import numpy as np
 
 from handsim.errors import HandsimError
-from handsim.io.face_finder import FaceCascade
 from handsim.io.opencv_paths import opencv_name
 from handsim.io.video import fit_frame
 from handsim.world.chromaticity import skin_locus_mask
+from tracker.face import FaceCascade
 
 #: Every this many frames is searched for the face (near where it was), every CROWD_EVERY-th
 #: of those over the whole frame for other faces. The cascade misses a face now and then

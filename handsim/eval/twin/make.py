@@ -22,13 +22,13 @@ from handsim.errors import HandsimError
 from handsim.eval.twin import fit, other, surroundings
 from handsim.eval.twin.clip import RealClip
 from handsim.eval.twin.writer import rounded
-from handsim.io.face_finder import FaceCascade
 from handsim.io.plate import FACE_EVERY_S, _skin_pixels, shirt_colour
 from handsim.world.chromaticity import REGION_TINT, skin_locus_mask
 from handsim.world.posture import curl_vector
 from handsim.world.rig import Rig
 from handsim.world.scenario import load_people
 from handsim.world.settings import ROLL_LIMIT_DEG
+from tracker.face import FaceCascade
 
 #: Every twin replays with this seed (the clip's randomness is its own: only the room's
 #: texture, noise and the like are drawn).

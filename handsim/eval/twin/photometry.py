@@ -32,10 +32,10 @@ from handsim.eval.twin import response as rs
 from handsim.eval.twin import shutter
 from handsim.eval.twin.fit import onto_skin_locus
 from handsim.eval.twin.refine import refine, within_reach
-from handsim.io.face_finder import FaceCascade
 from handsim.io.plate import light_azimuth
 from handsim.world.chromaticity import chromaticity
 from handsim.world.settings import CameraConfig, Lighting
+from tracker.face import FaceCascade
 
 #: The brightness over the clip is smoothed by a running median of this many frames; a ramp
 #: that changes it by LIGHT_CHANGE_MIN of its level or more is kept (``gain_end``).

@@ -8,10 +8,10 @@ import pytest
 
 from handsim.env import HandTrackingEnv
 from handsim.errors import ScenarioError
-from handsim.io.face_finder import FaceCascade
 from handsim.world import replay
 from handsim.world.posture import POSTURES, curl_vector
 from handsim.world.scenario import parse_scenario
+from tracker.face import FaceCascade
 
 N = 40
 

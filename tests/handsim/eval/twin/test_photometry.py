@@ -308,7 +308,7 @@ def _render(frames, person, seed, path=None, lighting=None, camera=None, scene=N
 
 def _room(person, seed, lighting=None, scene=None):
     """The drawn room's (grey, near-grey rgb) with the hand at the side, the person left out."""
-    from handsim.io.face_finder import FaceCascade
+    from tracker.face import FaceCascade
 
     frames, box, _, _ = _render(2, person, seed, [SIDE] * 2, lighting, scene=scene)
     face = FaceCascade().find(_render(2, person, seed, [SIDE] * 2, scene=scene)[0][-1])
