@@ -181,6 +181,7 @@ def _check_masks(ns: argparse.Namespace) -> None:
 
 def score(ns: argparse.Namespace) -> int:
     from handsim.eval.scoring.clip_score import score_clip
+    from handsim.eval.scoring.score import CROSSING_KEYS
 
     params = a.tracker_params(ns.params, [ns.tracker], single=True).get(ns.tracker, {})
     _check_masks(ns)
@@ -190,8 +191,9 @@ def score(ns: argparse.Namespace) -> int:
     if ns.json:
         print(strict_json.dumps(run))
     else:
-        for key in SCORE_KEYS:
-            print(f"{key:22s} {run[key]}")
+        for key in SCORE_KEYS + CROSSING_KEYS:
+            if key in run:  # crossings: only where both hands' landmarks are beside the truth
+                print(f"{key:22s} {run[key]}")
     return 0
 
 

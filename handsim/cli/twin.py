@@ -15,7 +15,8 @@ PLATE_SUFFIX = ".plate"
 
 
 def twin(ns: argparse.Namespace) -> int:
-    from handsim.eval.twin.clip import find_landmarks, read_clip
+    from handsim.eval.formats.landmarks_csv import find_landmarks
+    from handsim.eval.twin.clip import read_clip
     from handsim.eval.twin.make import make_twin
     from handsim.eval.twin.writer import write_twin
 

@@ -13,13 +13,12 @@ peak on each side (above half that side's largest, within 0.15 palm lengths) is 
 
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 
 import cv2
 import numpy as np
 
-from handsim.errors import HandsimError
+from handsim.eval.formats.landmarks_csv import read_landmark_rows
 from handsim.io.opencv_paths import opencv_name
 from handsim.world import anatomy
 
@@ -33,21 +32,6 @@ TOL = 1e-6  # landmark files round: a value on a quartile still counts as inside
 def read_landmarks(path: Path) -> list[tuple[str, np.ndarray]]:
     """(image name or frame number, (21, 2) keypoints) of every detected hand in ``path``."""
     return [(key, kp) for key, _, kp in read_landmark_rows(path)]
-
-
-def read_landmark_rows(path: Path) -> list[tuple[str, str, np.ndarray]]:
-    """(image name or frame number, hand identity, (21, 2) keypoints) of every detected hand in
-    ``path``; the identity is a two-hand file's ``hand`` column (``A``, ``B``), else ``""``."""
-    try:
-        with open(path, newline="") as fh:
-            rows = list(csv.DictReader(fh))
-        cols = [f"{c}{i}" for i in range(21) for c in "xy"]
-        return [(r.get("file") or r.get("frame", ""), r.get("hand") or "",
-                 np.array([float(r[c]) for c in cols]).reshape(21, 2))
-                for r in rows if r.get("detected") == "1"]
-    except (OSError, KeyError, ValueError, TypeError, csv.Error) as exc:
-        raise HandsimError(f"{path}: not a landmark file ({exc}); give CSVs with columns "
-                           "detected,x0,y0,...,x20,y20") from None
 
 
 def finger_widths(image: np.ndarray, kp: np.ndarray) -> np.ndarray:

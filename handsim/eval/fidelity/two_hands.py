@@ -30,8 +30,8 @@ import numpy as np
 
 from handsim.errors import HandsimError
 from handsim.eval.fidelity.meter import pool
-from handsim.eval.fidelity.proportions import read_landmark_rows
 from handsim.eval.formats.hands_csv import FOUND_SHARE
+from handsim.eval.formats.landmarks_csv import matching_hand, read_landmark_rows
 from handsim.world.anatomy import CHAINS
 
 #: Index MCP and little MCP (landmarks 5, 17): the palm's width across the knuckles.
@@ -172,10 +172,9 @@ def compare(sim: Mapping[str, list[float]] | None, real_clips: list[Mapping[str,
 def read_hands(path: Path) -> tuple[np.ndarray, np.ndarray, float]:
     """(target, other, fps) of a ``NAME.hands.csv``: each hand's (N, 21, 2) landmarks [px],
     NaN where not found. The target is the identity whose landmarks match ``NAME.truth.csv``
-    beside it when there is one (:func:`~handsim.eval.twin.clip.matching_hand`), else ``A``;
-    the rate is the video's beside it (``NAME.mp4`` ...), else DEFAULT_FPS."""
+    beside it when there is one (:func:`~handsim.eval.formats.landmarks_csv.matching_hand`),
+    else ``A``; the rate is the video's beside it (``NAME.mp4`` ...), else DEFAULT_FPS."""
     from handsim.eval.formats.truth_csv import read_truth
-    from handsim.eval.twin.clip import matching_hand
 
     path = Path(path)
     rows = read_landmark_rows(path)

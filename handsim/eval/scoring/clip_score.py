@@ -3,7 +3,10 @@
 The tracker starts from the true box of the first fully visible frame. With the hand masks
 that ``handtrack render --masks`` writes, "on the hand" is the bench's test (hull or mask), so
 a rendered clip scores exactly as the bench scored its sequence; with boxes only (real,
-hand-annotated clips) it is the centroid falling inside the true box.
+hand-annotated clips) it is the centroid falling inside the true box. With both hands'
+landmarks beside the truth (``NAME.hands.csv``, as the real two-hand clips and
+``handtrack render`` have them), the crossings of the two hands are counted as the bench counts
+them: the target's box is the truth's, the other hand's its landmarks' bounds.
 """
 
 from __future__ import annotations
@@ -14,10 +17,13 @@ from pathlib import Path
 import numpy as np
 
 from handsim.errors import HandsimError
+from handsim.eval.formats.hands_csv import hands_path
+from handsim.eval.formats.landmarks_csv import clip_landmarks
 from handsim.eval.formats.masks import check_masks_match, load_masks
 from handsim.eval.formats.truth_csv import read_truth
 from handsim.eval.scoring import score
 from handsim.eval.scoring.sequence import failure, is_user
+from handsim.io.video import IMAGE_SUFFIXES
 from tracker.api import MIN_BOX_PX, ProtocolError, check_result
 from tracker.registry import DEFAULT
 
@@ -40,6 +46,7 @@ def score_clip(video: str, truth_path: Path, tracker_name: str = DEFAULT,
 
     truth = read_truth(truth_path)
     masks = load_masks(masks_path) if masks_path is not None else None
+    boxes = hand_boxes(video, truth_path, truth)
     try:
         t = tracker.make(tracker_name, **(params or {}))
         src = open_source(video)
@@ -63,7 +70,7 @@ def score_clip(video: str, truth_path: Path, tracker_name: str = DEFAULT,
         if criterion not in ("hull", "mask"):
             raise HandsimError(f"criterion must be hull or mask, got {criterion!r}")
         run, n = _run(src, (tracker_name, t), truth, masks, start, box, video, truth_path,
-                      masks_path, criterion)
+                      masks_path, criterion, boxes)
     except HandsimError:
         raise
     except ProtocolError as exc:  # a bad answer: its line names the tracker
@@ -98,8 +105,26 @@ def _start_box(box: np.ndarray, w: int, h: int, truth_path: Path, k: int) -> tup
     return xi, yi, int(np.floor(x1)) - xi, int(np.floor(y1)) - yi
 
 
-def _run(src, named, truth, masks, start, box, video, truth_path, masks_path, criterion
-         ) -> tuple[dict, int]:
+def hand_boxes(video: str, truth_path: Path, truth) -> tuple[np.ndarray, np.ndarray] | None:
+    """(target, other) (N, 4) int boxes x, y, w, h [px], zeros where a hand is not seen, from
+    the two-hand file beside the truth; None when there is none (or it holds one hand)."""
+    path = hands_path(Path(truth_path))
+    if not path.is_file():
+        return None
+    src = Path(video)
+    names = sorted(p.name for p in src.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES) \
+        if src.is_dir() else []
+    _, other = clip_landmarks(path, len(truth), names, truth.box)
+    if other is None:
+        return None
+    with np.errstate(invalid="ignore"):
+        bounds = np.concatenate([np.min(other, 1), np.max(other, 1) - np.min(other, 1)], 1)
+    return (np.nan_to_num(truth.box).astype(np.int64),
+            np.nan_to_num(bounds).astype(np.int64))
+
+
+def _run(src, named, truth, masks, start, box, video, truth_path, masks_path, criterion,
+         boxes=None) -> tuple[dict, int]:
     """``named`` (name, tracker) on the frames of ``src``: its run's metrics, and the number
     of frames; every answer checked (:func:`tracker.api.check_result`)."""
     name, t = named
@@ -138,7 +163,9 @@ def _run(src, named, truth, masks, start, box, video, truth_path, masks_path, cr
                           truth_centroids=truth.centroid[:n], visible=truth.visible[:n],
                           over_face=np.zeros(n, bool), speed=np.nan_to_num(speed),
                           posture=["unknown"] * n, light=np.ones(n), seconds=spent,
-                          frame_size=src.size)
+                          frame_size=src.size,
+                          hand_boxes=None if boxes is None else boxes[0][:n],
+                          other_boxes=None if boxes is None else boxes[1][:n])
     return run, n
 
 

@@ -5,7 +5,7 @@ A frame is fitted as :func:`handsim.io.video.fit_frame` fits it: scaled to cover
 the aspect kept, then cropped about the centre. A point (x, y) of the source therefore lands at
 (x * sx - x0, y * sy - y0) (:func:`fit_transform`), with the scales of the rounded resized size.
 
-Landmark files are read by :func:`handsim.eval.fidelity.proportions.read_landmark_rows`:
+Landmark files are read by :mod:`handsim.eval.formats.landmarks_csv`:
 ``NAME.landmarks.csv`` (one hand, a ``frame`` column), ``NAME.hands.csv`` (two hands, a ``hand``
 identity column: the identity whose landmarks' bounds match the truth box is the clip's hand),
 or ``landmarks.csv`` inside a frame folder (a ``file`` column naming each image).
@@ -19,15 +19,10 @@ from pathlib import Path
 import numpy as np
 
 from handsim.errors import HandsimError
-from handsim.eval.fidelity.proportions import read_landmark_rows
+from handsim.eval.formats.landmarks_csv import clip_landmarks
 from handsim.eval.formats.truth_csv import read_truth
 from handsim.io.video import IMAGE_SUFFIXES, fit_frame
 from handsim.world.camera import FRAME_H, FRAME_W
-
-#: Landmark files looked for beside a video NAME.ext (or its truth), in this order.
-LANDMARK_SUFFIXES = (".landmarks.csv", ".hands.csv")
-#: The landmark file inside a frame folder.
-FOLDER_LANDMARKS = "landmarks.csv"
 
 
 @dataclass(frozen=True)
@@ -89,26 +84,6 @@ def share_inside(boxes: np.ndarray) -> np.ndarray:
     return np.where(area > 0, np.where(whole, 1.0, share), 0.0)
 
 
-def find_landmarks(source: str, truth_path: Path) -> Path | None:
-    """The landmark file of a clip: ``NAME.landmarks.csv`` or ``NAME.hands.csv`` beside a video
-    ``NAME.ext`` (or beside its truth ``NAME.truth.csv``), ``landmarks.csv`` inside a frame
-    folder; None if there is none."""
-    src = Path(source)
-    if src.is_dir():
-        found = src / FOLDER_LANDMARKS
-        return found if found.is_file() else None
-    truth = Path(truth_path)
-    stems = [src.with_suffix("")]
-    if truth.name.endswith(".truth.csv"):
-        stems.append(truth.with_name(truth.name[: -len(".truth.csv")]))
-    for stem in stems:
-        for suffix in LANDMARK_SUFFIXES:
-            found = stem.with_name(stem.name + suffix)
-            if found.is_file():
-                return found
-    return None
-
-
 def read_clip(source: str, truth_path: Path, landmarks_path: Path | None = None) -> RealClip:
     """Read a video file or a frame folder with its truth (and landmarks) into a
     :class:`RealClip`; a clip that cannot be read or a truth (or landmark file) that does not
@@ -151,45 +126,3 @@ def _frames(source: str) -> tuple[list[np.ndarray], tuple[int, int], float, list
     names = sorted(p.name for p in path.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES) \
         if path.is_dir() else []
     return frames, src.size, src.fps, names
-
-
-def clip_landmarks(path: Path, count: int, names: list[str], truth_box: np.ndarray
-                   ) -> tuple[np.ndarray, np.ndarray | None]:
-    """(count, 21, 2) landmarks [px of the source] of the clip's hand, NaN where not found,
-    and of the other hand where the file holds two identities (else None): a ``file`` key is
-    the frame of that image among ``names``, else the key is the frame number; the clip's hand
-    is the identity :func:`matching_hand` picks, the other the first of the rest."""
-    where = {n: k for k, n in enumerate(names)}
-    by_hand: dict[str, np.ndarray] = {}
-    for key, hand, kp in read_landmark_rows(path):
-        frame = where.get(key)
-        if frame is None:
-            try:
-                frame = int(key)
-            except ValueError:
-                raise HandsimError(f"{path}: row {key!r} names no frame of the clip (a frame "
-                                   "number, or an image of its folder)") from None
-        if not 0 <= frame < count:
-            raise HandsimError(f"{path}: frame {key} is outside the clip's {count} frames: "
-                               "give the landmarks made for this clip")
-        by_hand.setdefault(hand, np.full((count, 21, 2), np.nan))[frame] = kp
-    if not by_hand:
-        return np.full((count, 21, 2), np.nan), None
-    mine = matching_hand(by_hand, truth_box)
-    rest = sorted(set(by_hand) - {mine})
-    return by_hand[mine], (by_hand[rest[0]] if rest else None)
-
-
-def matching_hand(by_hand: dict[str, np.ndarray], truth_box: np.ndarray) -> str:
-    """The identity whose landmarks' bounds lie nearest the truth ``box`` (median over the
-    frames both have of the summed corner distances, in truth-box widths); the first identity
-    when none shares a frame with the truth."""
-    def mismatch(kp: np.ndarray) -> float:
-        bounds = np.concatenate([np.min(kp, 1), np.max(kp, 1)], 1)
-        truth = np.concatenate([truth_box[:, :2], truth_box[:, :2] + truth_box[:, 2:]], 1)
-        d = np.abs(bounds - truth).sum(1) / truth_box[:, 2]
-        d = d[np.isfinite(d)]
-        return float(np.median(d)) if len(d) else np.inf
-    names = sorted(by_hand)
-    scores = [mismatch(by_hand[n]) for n in names]
-    return names[int(np.argmin(scores))]

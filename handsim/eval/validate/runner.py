@@ -124,12 +124,13 @@ def _twin(src: ClipSource, clip, plate_frames: tuple[int, int] | None, out: Path
 
 def run_clip(src: ClipSource, plan: Plan, step: Callable[[], None] | None = None) -> dict:
     """Make ``src``'s twin, run every tracker on both, score, save; the clip's result."""
+    from handsim.eval.formats.landmarks_csv import find_landmarks
     from handsim.eval.twin import clip as twin_clip
 
     seconds: dict[str, float] = {}
     t0 = time.perf_counter()
     clip = twin_clip.read_clip(src.source, src.truth,
-                               twin_clip.find_landmarks(src.source, src.truth))
+                               find_landmarks(src.source, src.truth))
     seconds["read"] = time.perf_counter() - t0
     plate_frames = plan.plate_frames.get(src.name)
     check_plate_frames(clip.visible, plate_frames, src.name)

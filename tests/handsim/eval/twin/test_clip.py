@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from handsim.errors import HandsimError
+from handsim.eval.formats.landmarks_csv import find_landmarks
 from handsim.eval.twin.clip import (
-    find_landmarks,
     fit_transform,
     map_boxes,
     map_points,
