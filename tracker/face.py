@@ -92,14 +92,16 @@ def inside(points: np.ndarray, region: np.ndarray | None) -> np.ndarray:
 class FaceWatch:
     """The user's face box, kept up to date by a search every ``every`` frames.
 
-    The first frame is searched whole; later searches look around the face last seen, and the
-    whole frame only while no face is known. A face the cascade misses (a hand over it, a
-    turned head) is held ``hold`` searches before it is dropped.
+    The first frame is searched whole; later searches look around the face last seen (4 ms),
+    and while no face is known, the whole frame every ``whole_every`` frames (0.1 s a search:
+    a clip without a face should not pay it every second). A face the cascade misses (a hand
+    over it, a turned head) is held ``hold`` searches before it is dropped.
     """
 
-    def __init__(self, every: int, hold: int, cascade: FaceCascade | None = None) -> None:
+    def __init__(self, every: int, hold: int, whole_every: int,
+                 cascade: FaceCascade | None = None) -> None:
         self.cascade = cascade or FaceCascade()
-        self.every, self.hold = every, hold
+        self.every, self.hold, self.whole_every = every, hold, whole_every
         self.box: np.ndarray | None = None
         self.frames = self.missed = 0
 
@@ -110,7 +112,7 @@ class FaceWatch:
     def update(self, frame: np.ndarray) -> np.ndarray | None:
         """The face box for this frame (x, y, w, h) [px], or None."""
         self.frames += 1
-        if self.frames % self.every:
+        if self.frames % (self.every if self.box is not None else self.whole_every):
             return self.box
         found = self.cascade.find(frame, self.box, everywhere=self.box is None)
         if found is not None:

@@ -82,7 +82,7 @@ class Guided(Recovery, Tracker):
         self.model = colour.learn_hue_sat(frame, box)
         self.gray = cv2.cvtColor(frame, cv2.COLOR_RGB2GRAY)
         self.frames = self.frames_lost = 0
-        self.faces = face.FaceWatch(p.face_every, p.face_hold)
+        self.faces = face.FaceWatch(p.face_every, p.face_hold, p.face_whole_every)
         self._face(self.faces.start(frame))
         self._found(frame, np.array([x + w / 2, y + h / 2]))
         self.skin0 = max(self._skin_share(frame, self.out), 1e-6)

@@ -22,7 +22,7 @@ class Scripted:
 
 def test_the_face_is_searched_every_few_frames_and_held_between_searches():
     cascade = Scripted([FACE, FACE + 5])
-    watch = face.FaceWatch(every=10, hold=2, cascade=cascade)
+    watch = face.FaceWatch(every=10, hold=2, whole_every=50, cascade=cascade)
     frame = np.zeros((480, 640, 3), np.uint8)
     assert np.array_equal(watch.start(frame), FACE)
     boxes = [watch.update(frame) for _ in range(10)]
@@ -33,16 +33,19 @@ def test_the_face_is_searched_every_few_frames_and_held_between_searches():
     assert cascade.calls[1] == (tuple(FACE), False)
 
 
-def test_a_face_the_cascade_misses_is_held_then_dropped_and_searched_everywhere():
-    cascade = Scripted([FACE, None, None, None, None])
-    watch = face.FaceWatch(every=1, hold=2, cascade=cascade)
+def test_a_face_the_cascade_misses_is_held_then_dropped_and_searched_everywhere_less_often():
+    cascade = Scripted([FACE, None, None, None, None, FACE])
+    watch = face.FaceWatch(every=1, hold=2, whole_every=4, cascade=cascade)
     frame = np.zeros((480, 640, 3), np.uint8)
     watch.start(frame)
     held = [watch.update(frame) for _ in range(3)]
     assert np.array_equal(held[0], FACE) and np.array_equal(held[1], FACE)  # a hand over it
     assert held[2] is None                                                  # gone
-    watch.update(frame)
-    assert cascade.calls[-1] == (None, True)            # no face known: the whole frame
+    for _ in range(5):                                  # frames 4-8: searched at frames 4, 8
+        watch.update(frame)
+    assert len(cascade.calls) == 6
+    assert cascade.calls[-2:] == [(None, True)] * 2     # no face known: the whole frame
+    assert np.array_equal(watch.box, FACE)
 
 
 def test_the_face_region_grows_the_cascade_box_and_tells_points_inside():
