@@ -12,8 +12,10 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-#: Frames are searched at this width [px] (the cascade's own scale steps cover the sizes).
-SEARCH_WIDTH = 640
+#: Frames are searched at this width [px] (the cascade's own scale steps cover the sizes); a
+#: tracker's whole-frame searches at half of it, four times cheaper (40 ms): a webcam user's
+#: face is still 40 px wide or more there.
+SEARCH_WIDTH, WATCH_WIDTH = 640, 320
 #: Face sizes searched [px at SEARCH_WIDTH]; the scale step between search sizes.
 MIN_FACE_PX, MAX_FACE_PX, SCALE_STEP = 40, 400, 1.2
 #: Around a recent face: this many of its sizes on each side, faces of these sizes relative.
@@ -30,12 +32,12 @@ class FaceCascade:
         self.cascade = Cascade(data.lbp_frontal_face_cascade_filename())
 
     def find(self, frame: np.ndarray, near: np.ndarray | None = None,
-             everywhere: bool = True) -> np.ndarray | None:
+             everywhere: bool = True, width: int = SEARCH_WIDTH) -> np.ndarray | None:
         """The largest face's box (x, y, w, h) [px of ``frame``], or None.
 
         ``near``: a box the face was in lately; the face is first looked for around it, at
         sizes near its own (so that the same face is followed, not a larger one elsewhere),
-        then, with ``everywhere``, in the whole frame.
+        then, with ``everywhere``, in the whole frame, searched at ``width``.
         """
         if near is not None and np.all(np.isfinite(near)):
             x, y, w, h = near
@@ -50,15 +52,17 @@ class FaceCascade:
                     return best + np.array([x0, y0, 0, 0], float)
             if not everywhere:
                 return None
-        boxes = self.find_all(frame)
+        boxes = self.find_all(frame, width)
         return boxes[np.argmax(boxes[:, 2] * boxes[:, 3])] if len(boxes) else None
 
-    def find_all(self, frame: np.ndarray) -> np.ndarray:
-        """(K, 4) boxes (x, y, w, h) [px of ``frame``] of every face in it."""
-        s = SEARCH_WIDTH / frame.shape[1]
+    def find_all(self, frame: np.ndarray, width: int = SEARCH_WIDTH) -> np.ndarray:
+        """(K, 4) boxes (x, y, w, h) [px of ``frame``] of every face in it, the frame searched
+        at ``width`` [px] (faces from MIN_FACE_PX to MAX_FACE_PX at SEARCH_WIDTH)."""
+        s = width / frame.shape[1]
         small = frame if s == 1 else cv2.resize(
-            frame, (SEARCH_WIDTH, int(round(frame.shape[0] * s))), interpolation=cv2.INTER_AREA)
-        return self._search(small, MIN_FACE_PX, MAX_FACE_PX) / s
+            frame, (width, int(round(frame.shape[0] * s))), interpolation=cv2.INTER_AREA)
+        k = width / SEARCH_WIDTH
+        return self._search(small, MIN_FACE_PX * k, MAX_FACE_PX * k) / s
 
     def _search(self, image: np.ndarray, smallest: float, largest: float) -> np.ndarray:
         lo = int(max(smallest, MIN_FACE_PX // 2))
@@ -93,9 +97,9 @@ class FaceWatch:
     """The user's face box, kept up to date by a search every ``every`` frames.
 
     The first frame is searched whole; later searches look around the face last seen (4 ms),
-    and while no face is known, the whole frame every ``whole_every`` frames (0.1 s a search:
-    a clip without a face should not pay it every second). A face the cascade misses (a hand
-    over it, a turned head) is held ``hold`` searches before it is dropped.
+    and while no face is known, the whole frame every ``whole_every`` frames, at WATCH_WIDTH
+    (40 ms). A face the cascade misses (a hand over it, a turned head) is held ``hold``
+    searches before it is dropped.
     """
 
     def __init__(self, every: int, hold: int, whole_every: int,
@@ -106,7 +110,8 @@ class FaceWatch:
         self.frames = self.missed = 0
 
     def start(self, frame: np.ndarray) -> np.ndarray | None:
-        self.box, self.frames, self.missed = self.cascade.find(frame), 0, 0
+        self.box = self.cascade.find(frame, width=WATCH_WIDTH)
+        self.frames = self.missed = 0
         return self.box
 
     def update(self, frame: np.ndarray) -> np.ndarray | None:
@@ -114,7 +119,8 @@ class FaceWatch:
         self.frames += 1
         if self.frames % (self.every if self.box is not None else self.whole_every):
             return self.box
-        found = self.cascade.find(frame, self.box, everywhere=self.box is None)
+        found = self.cascade.find(frame, self.box, everywhere=self.box is None,
+                                  width=WATCH_WIDTH)
         if found is not None:
             self.box, self.missed = found, 0
         elif self.box is not None:

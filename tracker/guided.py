@@ -82,10 +82,11 @@ class Guided(Recovery, Tracker):
         self.model = colour.learn_hue_sat(frame, box)
         self.gray = cv2.cvtColor(frame, cv2.COLOR_RGB2GRAY)
         self.frames = self.frames_lost = 0
-        self.faces = face.FaceWatch(p.face_every, p.face_hold, p.face_whole_every)
-        self._face(self.faces.start(frame))
+        self.face_region = None
         self._found(frame, np.array([x + w / 2, y + h / 2]))
         self.skin0 = max(self._skin_share(frame, self.out), 1e-6)
+        self.faces = face.FaceWatch(p.face_every, p.face_hold, p.face_whole_every)
+        self._face(self.faces.start(frame))
         return self._result(False)
 
     def _found(self, frame: np.ndarray, centre: np.ndarray) -> None:

@@ -80,10 +80,11 @@ class GuidedParams:
     face_every: int = rng_field(1, 10000, 30, "[frames] the face is searched this often (a "
                                 "second at 30 fps), around the last face: a face moves little "
                                 "in a second, and a search costs 4 ms (tracker.face)")
-    face_whole_every: int = rng_field(1, 100000, 150, "[frames] while no face is known, the "
-                                      "whole frame is searched this often (5 s at 30 fps): a "
-                                      "search there takes 0.1 s, a face-less clip would pay "
-                                      "3.5 ms a frame at face_every")
+    face_whole_every: int = rng_field(1, 100000, 30, "[frames] while no face is known, the "
+                                      "whole frame is searched this often: 40 ms a search, "
+                                      "1.3 ms a frame on a clip without a face; the cascade "
+                                      "misses faces in some frames, so a rarer search leaves "
+                                      "a face unknown for long (docs/tuning.md)")
     face_hold: int = rng_field(0, 1000, 3, "searches a face the cascade misses is held for: "
                                "a hand over the face hides it from the cascade for a few "
                                "seconds at most")

@@ -128,7 +128,7 @@ class _Cascade:
     def __init__(self, box) -> None:
         self.box = box
 
-    def find(self, frame, near=None, everywhere=True):
+    def find(self, frame, near=None, everywhere=True, width=None):
         return None if self.box is None else np.array(self.box, float)
 
 
