@@ -82,7 +82,6 @@ class Guided(Recovery, Tracker):
         self.model = colour.learn_hue_sat(frame, box)
         self.gray = cv2.cvtColor(frame, cv2.COLOR_RGB2GRAY)
         self.frames = self.frames_lost = 0
-        self.face_region = None
         self._found(frame, np.array([x + w / 2, y + h / 2]))
         self.skin0 = max(self._skin_share(frame, self.out), 1e-6)
         self.faces = face.FaceWatch(p.face_every, p.face_hold, p.face_whole_every)
@@ -304,8 +303,10 @@ class Guided(Recovery, Tracker):
 
     def _learn(self, frame: np.ndarray, on_hand: np.ndarray, out: np.ndarray) -> None:
         """Blend in the colour of the pixels around the hand group's KLT-tracked features."""
+        if self.frames % self.p.learn_every:
+            return
         on_hand = on_hand[~face.inside(on_hand, self.face_region)]  # never the face's colour
-        if self.frames % self.p.learn_every or len(on_hand) < self.p.min_features:
+        if len(on_hand) < self.p.min_features:
             return
         new = colour.learn_hue_sat_at(frame, on_hand, 2, box_around(out, *self.size))
         self.model = colour.blend(self.model, new, self.p.learn_rate)

@@ -36,6 +36,11 @@ def fit_frame(rgb: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(rgb[y0:y0 + FRAME_H, x0:x0 + FRAME_W])
 
 
+def image_files(folder: Path) -> list[Path]:
+    """The images of a frame folder, in name order (the order its frames play in)."""
+    return sorted(f for f in Path(folder).iterdir() if f.suffix.lower() in IMAGE_SUFFIXES)
+
+
 def read_plate(path: str, frames: tuple[int, int] | None = None
                ) -> tuple[list[np.ndarray], float]:
     """The plate's frames ``frames[0]``..``frames[1]`` (0-based, both included; all if None),
@@ -43,7 +48,7 @@ def read_plate(path: str, frames: tuple[int, int] | None = None
     p = Path(opencv_input("plate", path, folder=True))
     first, last = frames if frames is not None else (0, None)
     if p.is_dir():
-        files = sorted(f for f in p.iterdir() if f.suffix.lower() in IMAGE_SUFFIXES)
+        files = image_files(p)
         chosen, fps = files[first:None if last is None else last + 1], FOLDER_FPS
         for f in chosen:
             opencv_input("plate image", f)

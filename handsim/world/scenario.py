@@ -24,12 +24,14 @@ from handsim.world.config import bounded, build, check_fields, one_of
 from handsim.world.factors import apply_factors
 from handsim.world.settings import (
     REPLAY,
-    ROLL_LIMIT_DEG,
     CameraConfig,
     Lighting,
     OtherMotion,
     SceneConfig,
     check_replay,
+    replay_curl,
+    replay_path,
+    replay_roll,
 )
 
 #: Peak hand speed of each movement [m/s]. Slow: a hand drifting past the face in 1-3 s, the
@@ -100,12 +102,9 @@ class Motion:
     #: follows it. Optional with it: the palm's direction (wrist to middle knuckle) [deg,
     #: counter-clockwise from the image's +x; 90 up] and each finger's curl (thumb, index,
     #: middle, ring, little; 0 straight, 1 curled into a fist) at every frame.
-    path: tuple[tuple[float, float], ...] | None = field(default=None,
-                                                         metadata=bounded(-10**4, 10**4))
-    roll_deg: tuple[float, ...] | None = field(
-        default=None, metadata=bounded(-ROLL_LIMIT_DEG, ROLL_LIMIT_DEG))
-    curl: tuple[tuple[float, float, float, float, float], ...] | None = field(
-        default=None, metadata=bounded(0.0, 1.0))
+    path: tuple[tuple[float, float], ...] | None = replay_path()
+    roll_deg: tuple[float, ...] | None = replay_roll()
+    curl: tuple[tuple[float, float, float, float, float], ...] | None = replay_curl()
 
     def __post_init__(self) -> None:
         check_fields(self)

@@ -17,6 +17,23 @@ ROLL_LIMIT_DEG = 720.0
 #: ``motion.kind`` and ``other_motion.kind`` of a path given frame by frame (a twin of a real
 #: clip), never drawn at random.
 REPLAY = "replay"
+
+
+def replay_path():
+    """The ``path`` field of a motion table: the wrist [x, y] [px, 640x480] at every frame."""
+    return field(default=None, metadata=bounded(-10**4, 10**4))
+
+
+def replay_roll():
+    """The ``roll_deg`` field: the palm's direction at every frame [deg]."""
+    return field(default=None, metadata=bounded(-ROLL_LIMIT_DEG, ROLL_LIMIT_DEG))
+
+
+def replay_curl():
+    """The ``curl`` field: each finger's curl at every frame (0 straight, 1 a fist)."""
+    return field(default=None, metadata=bounded(0.0, 1.0))
+
+
 #: ``scene.other_hand``: the other hand left out, held still in view, or moving.
 OTHER_HAND_MODES = ("off", "still", "moving")
 #: ``other_motion.kind``: what the other hand does while raised (see :class:`OtherMotion`), or
@@ -159,12 +176,9 @@ class OtherMotion:
     #: Waits between its moves [s].
     pause_s: tuple[float, float] = field(default=(0.4, 1.5), metadata=bounded(0.0, 10,
                                                                                ordered=True))
-    path: tuple[tuple[float, float], ...] | None = field(default=None,
-                                                         metadata=bounded(-10**4, 10**4))
-    roll_deg: tuple[float, ...] | None = field(
-        default=None, metadata=bounded(-ROLL_LIMIT_DEG, ROLL_LIMIT_DEG))
-    curl: tuple[tuple[float, float, float, float, float], ...] | None = field(
-        default=None, metadata=bounded(0.0, 1.0))
+    path: tuple[tuple[float, float], ...] | None = replay_path()
+    roll_deg: tuple[float, ...] | None = replay_roll()
+    curl: tuple[tuple[float, float, float, float, float], ...] | None = replay_curl()
 
     def __post_init__(self) -> None:
         check_fields(self)

@@ -11,13 +11,15 @@ from tracker import face
 from tracker.api import Tracker
 
 
-def _run(synthetic, path, skins=None, other=None, **params):
-    """Results and true centres along ``path``; ``skins`` a colour per frame, ``other`` a
-    second hand's path (drawn behind the tracked one)."""
+def _run(synthetic, path, skins=None, other=None, distractor=None, **params):
+    """Results, true centres and hand masks along ``path``; ``skins`` a colour per frame,
+    ``other`` a second hand's path (drawn behind the tracked one), ``distractor`` a still skin
+    patch (x0, y0, x1, y1)."""
     t = tracker.make("guided", **params)
     out = []
     for k, c in enumerate(path):
-        frame, mask = synthetic.frame(*c, skin=None if skins is None else skins[k])
+        frame, mask = synthetic.frame(*c, distractor=distractor,
+                                      skin=None if skins is None else skins[k])
         if other is not None:
             second, second_mask = synthetic.frame(*other[k])
             behind = second_mask & ~mask
@@ -65,16 +67,9 @@ def test_a_hand_that_leaves_past_a_skin_coloured_chair_is_not_tracked_on_the_cha
     down = [(300, 240 + 15 * k) for k in range(20)]            # out by the bottom edge
     away = [(300, 700)] * 40
     up = [(330, 620 - 12 * k) for k in range(30)]              # back up, beside the chair
-    t = tracker.make("guided")
-    lost, on = [], []
-    for k, c in enumerate(down + away + up):
-        frame, mask = synthetic.frame(*c, distractor=chair)
-        if k == 0:
-            t.init(frame, synthetic.box(mask))
-            continue
-        r = t.update(frame)
-        lost.append(r.lost)
-        on.append(mask.any() and _on_hand(r, mask))
+    results = _run(synthetic, down + away + up, distractor=chair)
+    lost = [r.lost for r, _, _ in results]
+    on = [mask.any() and _on_hand(r, mask) for r, _, mask in results]
     assert all(lost[25:59])                              # away: lost, not "on the chair"
     back = 59 + 20                                       # the hand is wholly in view again
     assert all(on[back:]) and not any(lost[back:])
@@ -142,24 +137,16 @@ def test_a_lost_hand_is_not_found_again_on_the_still_face(synthetic, monkeypatch
 
     def run(box):
         monkeypatch.setattr(face, "FaceCascade", lambda: _Cascade(box))
-        t = tracker.make("guided")
-        out = []
-        for k, c in enumerate(path):
-            frame, mask = synthetic.frame(*c, distractor=patch)
-            if k == 0:
-                t.init(frame, synthetic.box(mask))
-                continue
-            out.append((t.update(frame), mask))
-        return out
+        return _run(synthetic, path, distractor=patch)
 
     with_face = run(cascade_box)
-    assert all(r.lost for r, _ in with_face[10:39])
-    assert all(_on_hand(r, m) and not r.lost for r, m in with_face[-5:])
+    assert all(r.lost for r, _, _ in with_face[10:39])
+    assert all(_on_hand(r, m) and not r.lost for r, _, m in with_face[-5:])
     # Without the face known, the same patch is taken for the hand.
     unknown = run(None)
     x0, y0, x1, y1 = patch
     assert any(not r.lost and x0 <= r.centroid[0] < x1 and y0 <= r.centroid[1] < y1
-               for r, _ in unknown[10:39])
+               for r, _, _ in unknown[10:39])
 
 
 def test_after_the_hand_left_the_frame_still_skin_nearby_is_not_found_as_it(synthetic):
@@ -167,12 +154,5 @@ def test_after_the_hand_left_the_frame_still_skin_nearby_is_not_found_as_it(synt
     # ends the loss. A skin-coloured patch two hand widths from the exit stays a patch.
     patch = (420, 300, 500, 380)
     path = [(300, 240 + 15 * k) for k in range(20)] + [(300, 700)] * 40
-    t = tracker.make("guided")
-    lost = []
-    for k, c in enumerate(path):
-        frame, mask = synthetic.frame(*c, distractor=patch)
-        if k == 0:
-            t.init(frame, synthetic.box(mask))
-            continue
-        lost.append(t.update(frame).lost)
+    lost = [r.lost for r, _, _ in _run(synthetic, path, distractor=patch)]
     assert all(lost[25:])

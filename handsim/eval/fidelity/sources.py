@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from handsim.eval.formats.landmarks_csv import keypoint_box
 from tracker.face import FaceCascade
 
 
@@ -46,12 +47,6 @@ def sim_stream(scenario, on_info: Callable[[dict], None] | None = None
             on_info(info)
         hand = keypoint_box(info["hand_keypoints"]) if info["hand_visible_fraction"] > 0 else None
         yield obs, hand, faces(obs)
-
-
-def keypoint_box(keypoints: np.ndarray) -> np.ndarray:
-    """(x, y, w, h) bounds of (21, 2) keypoints [px]."""
-    lo, hi = keypoints.min(axis=0), keypoints.max(axis=0)
-    return np.array([lo[0], lo[1], hi[0] - lo[0], hi[1] - lo[1]], float)
 
 
 def real_stream(source: str, truth_path: Path) -> Iterator[tuple[np.ndarray, object, object]]:

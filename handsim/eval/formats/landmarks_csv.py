@@ -40,6 +40,13 @@ def read_landmark_rows(path: Path) -> list[tuple[str, str, np.ndarray]]:
                            "detected,x0,y0,...,x20,y20") from None
 
 
+def keypoint_box(keypoints: np.ndarray) -> np.ndarray:
+    """(..., 4) x, y, w, h bounds of (..., 21, 2) keypoints [px]; NaN where they are NaN."""
+    k = np.asarray(keypoints)
+    lo, hi = k.min(axis=-2), k.max(axis=-2)
+    return np.concatenate([lo, hi - lo], -1).astype(float)  # in the keypoints' own precision
+
+
 def find_landmarks(source: str, truth_path: Path) -> Path | None:
     """The landmark file of a clip: ``NAME.landmarks.csv`` or ``NAME.hands.csv`` beside a video
     ``NAME.ext`` (or beside its truth ``NAME.truth.csv``), ``landmarks.csv`` inside a frame

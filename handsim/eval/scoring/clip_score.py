@@ -18,12 +18,12 @@ import numpy as np
 
 from handsim.errors import HandsimError
 from handsim.eval.formats.hands_csv import hands_path
-from handsim.eval.formats.landmarks_csv import clip_landmarks
+from handsim.eval.formats.landmarks_csv import clip_landmarks, keypoint_box
 from handsim.eval.formats.masks import check_masks_match, load_masks
 from handsim.eval.formats.truth_csv import read_truth
 from handsim.eval.scoring import score
 from handsim.eval.scoring.sequence import failure, is_user
-from handsim.io.video import IMAGE_SUFFIXES
+from handsim.io.video import image_files
 from tracker.api import MIN_BOX_PX, ProtocolError, check_result
 from tracker.registry import DEFAULT
 
@@ -111,16 +111,12 @@ def hand_boxes(video: str, truth_path: Path, truth) -> tuple[np.ndarray, np.ndar
     path = hands_path(Path(truth_path))
     if not path.is_file():
         return None
-    src = Path(video)
-    names = sorted(p.name for p in src.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES) \
-        if src.is_dir() else []
+    names = [p.name for p in image_files(video)] if Path(video).is_dir() else []
     _, other = clip_landmarks(path, len(truth), names, truth.box)
     if other is None:
         return None
-    with np.errstate(invalid="ignore"):
-        bounds = np.concatenate([np.min(other, 1), np.max(other, 1) - np.min(other, 1)], 1)
     return (np.nan_to_num(truth.box).astype(np.int64),
-            np.nan_to_num(bounds).astype(np.int64))
+            np.nan_to_num(keypoint_box(other)).astype(np.int64))
 
 
 def _run(src, named, truth, masks, start, box, video, truth_path, masks_path, criterion,

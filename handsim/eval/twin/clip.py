@@ -21,7 +21,7 @@ import numpy as np
 from handsim.errors import HandsimError
 from handsim.eval.formats.landmarks_csv import clip_landmarks
 from handsim.eval.formats.truth_csv import read_truth
-from handsim.io.video import IMAGE_SUFFIXES, fit_frame
+from handsim.io.video import fit_frame, image_files
 from handsim.world.camera import FRAME_H, FRAME_W
 
 
@@ -123,6 +123,5 @@ def _frames(source: str) -> tuple[list[np.ndarray], tuple[int, int], float, list
         raise HandsimError(str(exc)) from None
     finally:
         src.close()
-    names = sorted(p.name for p in path.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES) \
-        if path.is_dir() else []
+    names = [p.name for p in image_files(path)] if path.is_dir() else []
     return frames, src.size, src.fps, names

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from handsim.errors import HandsimError
-from handsim.eval.fidelity.sources import keypoint_box
+from handsim.eval.formats.landmarks_csv import keypoint_box
 from handsim.eval.formats.outputs import atomic
 from handsim.eval.scoring import score
 from handsim.eval.validate import lockstep, metrics, store, strips

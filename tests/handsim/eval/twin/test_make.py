@@ -12,7 +12,7 @@ import pytest
 
 from handsim.env import HandTrackingEnv
 from handsim.errors import HandsimError
-from handsim.eval.fidelity.sources import keypoint_box
+from handsim.eval.formats.landmarks_csv import keypoint_box
 from handsim.eval.twin.clip import RealClip, read_clip
 from handsim.eval.twin.make import make_twin
 from handsim.eval.twin.writer import to_toml, write_twin
