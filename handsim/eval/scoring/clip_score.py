@@ -17,11 +17,13 @@ from pathlib import Path
 import numpy as np
 
 from handsim.errors import HandsimError
+from handsim.eval.formats import result_files
 from handsim.eval.formats.hands_csv import hands_path
 from handsim.eval.formats.landmarks_csv import clip_landmarks, keypoint_box
 from handsim.eval.formats.masks import check_masks_match, load_masks
 from handsim.eval.formats.truth_csv import read_truth
-from handsim.eval.scoring import score
+from handsim.eval.scoring import overlap, resets, score
+from handsim.eval.scoring.replay import Replay
 from handsim.eval.scoring.sequence import failure, is_user
 from handsim.io.video import image_files
 from tracker.api import MIN_BOX_PX, ProtocolError, check_result
@@ -30,11 +32,14 @@ from tracker.registry import DEFAULT
 
 def score_clip(video: str, truth_path: Path, tracker_name: str = DEFAULT,
                masks_path: Path | None = None, params: dict | None = None,
-               criterion: str = "hull") -> dict:
+               criterion: str = "hull", results: Path | None = None) -> dict:
     """The bench's metrics for one tracker on one annotated clip.
 
     With masks, ``criterion`` is the bench's (``hull`` or ``mask``); with boxes only, on the
-    hand means inside the true box (``criterion`` is reported as ``box``).
+    hand means inside the true box (``criterion`` is reported as ``box``). With ``results``
+    (a result file, :mod:`~handsim.eval.formats.result_files`, one line per frame from the
+    start; its times beside it as ``NAME_time.txt``), the file's answers are scored, under the
+    file's name, instead of a tracker's; it has no VOT figures, which need the tracker run.
 
     The truth must have one row per frame of the clip, and masks (if given) one mask of the
     frame's size per frame; the start box is clipped to the frame. Anything else is a
@@ -47,8 +52,16 @@ def score_clip(video: str, truth_path: Path, tracker_name: str = DEFAULT,
     truth = read_truth(truth_path)
     masks = load_masks(masks_path) if masks_path is not None else None
     boxes = hand_boxes(video, truth_path, truth)
+    if results is not None:
+        tracker_name = results.stem
+        times = results.with_name(f"{results.stem}_time.txt")
+        replay = Replay(result_files.Files(results, times if times.is_file() else None, None),
+                        tracker_name)
     try:
-        t = tracker.make(tracker_name, **(params or {}))
+        if results is None:
+            t = tracker.make(tracker_name, **(params or {}))
+        else:
+            t = replay
         src = open_source(video)
     except (SourceError, ValueError) as exc:
         raise HandsimError(str(exc)) from None
@@ -69,8 +82,12 @@ def score_clip(video: str, truth_path: Path, tracker_name: str = DEFAULT,
         box = _start_box(truth.box[start], w, h, truth_path, start)
         if criterion not in ("hull", "mask"):
             raise HandsimError(f"criterion must be hull or mask, got {criterion!r}")
+        if results is not None:
+            t.load(len(truth) - start)
+        again = None if results is not None else \
+            (lambda: tracker.make(tracker_name, **(params or {})))
         run, n = _run(src, (tracker_name, t), truth, masks, start, box, video, truth_path,
-                      masks_path, criterion, boxes)
+                      masks_path, criterion, boxes, again)
     except HandsimError:
         raise
     except ProtocolError as exc:  # a bad answer: its line names the tracker
@@ -105,6 +122,17 @@ def _start_box(box: np.ndarray, w: int, h: int, truth_path: Path, k: int) -> tup
     return xi, yi, int(np.floor(x1)) - xi, int(np.floor(y1)) - yi
 
 
+def _restart_box(truth, k: int, size: tuple[int, int]) -> tuple[int, ...] | None:
+    """The box a re-initialisation at frame ``k`` starts from: the true box clipped to the
+    frame, where the target is fully visible and large enough; else None."""
+    if not truth.visible[k] >= 1.0 or not np.isfinite(truth.box[k]).all():
+        return None
+    try:
+        return _start_box(truth.box[k], *size, Path(), k)
+    except HandsimError:
+        return None
+
+
 def hand_boxes(video: str, truth_path: Path, truth) -> tuple[np.ndarray, np.ndarray] | None:
     """(target, other) (N, 4) int boxes x, y, w, h [px], zeros where a hand is not seen, from
     the two-hand file beside the truth; None when there is none (or it holds one hand)."""
@@ -120,13 +148,19 @@ def hand_boxes(video: str, truth_path: Path, truth) -> tuple[np.ndarray, np.ndar
 
 
 def _run(src, named, truth, masks, start, box, video, truth_path, masks_path, criterion,
-         boxes=None) -> tuple[dict, int]:
+         boxes=None, again=None) -> tuple[dict, int]:
     """``named`` (name, tracker) on the frames of ``src``: its run's metrics, and the number
-    of frames; every answer checked (:func:`tracker.api.check_result`)."""
+    of frames; every answer checked (:func:`tracker.api.check_result`). ``again()`` makes a
+    second instance for VOT's reset protocol (:mod:`~handsim.eval.scoring.resets`), run
+    beside it; without it there are no VOT figures."""
     name, t = named
     n = 0
     centroids, lost, on = [], [], []
+    answer_boxes = np.full((len(truth), 4), np.nan)
+    truth_boxes = np.nan_to_num(truth.box)
+    judged = score.judged_frames(truth.visible, truth.centroid)
     spent = 0.0
+    protocol = None
     for k, frame in enumerate(src.frames()):
         if k >= len(truth):
             raise HandsimError(f"{truth_path} has {len(truth)} rows, fewer than the frames of "
@@ -143,11 +177,23 @@ def _run(src, named, truth, masks, start, box, video, truth_path, masks_path, cr
         if k == start:
             r = check_result(name, t.init(frame, box))
             c = truth.centroid[k]
+            answer_boxes[k] = box
+            if again is not None:
+                protocol = resets.ResetRun(len(truth), again, lambda fn, *a:
+                                           check_result(name, fn(*a)), src.size)
+                protocol.start(k)
         else:
             c0 = time.perf_counter()
             r = check_result(name, t.update(frame))
-            spent += time.perf_counter() - c0
+            spent += t.seconds() if isinstance(t, Replay) else time.perf_counter() - c0
             c = np.array(r.centroid)
+            answer_boxes[k] = r.box
+            if protocol is not None:
+                own = overlap.scored_boxes(c[None], answer_boxes[k:k + 1],
+                                           np.array([not r.lost]))[0]
+                restart = _restart_box(truth, k, src.size)
+                protocol.step(k, frame, own, truth_boxes[k], bool(judged[k]),
+                              restart is not None, restart)
         centroids.append(tuple(c))
         lost.append(bool(r.lost) and k > start)
         on.append(k == start or _on_target(c, k, truth, masks, criterion))
@@ -162,6 +208,14 @@ def _run(src, named, truth, masks, start, box, video, truth_path, masks_path, cr
                           frame_size=src.size,
                           hand_boxes=None if boxes is None else boxes[0][:n],
                           other_boxes=None if boxes is None else boxes[1][:n])
+    answered = score.answered(c, np.array(lost))
+    answered[start] = True
+    run.update(score.overlap_figures(c, answer_boxes[:n], answered, truth_boxes[:n],
+                                     judged[:n], start, src.size))
+    if protocol is not None:
+        log = protocol.log
+        run.update(resets.figures(log.codes[:n], log.boxes[:n], truth_boxes[:n], judged[:n],
+                                  src.size))
     return run, n
 
 

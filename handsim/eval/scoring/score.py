@@ -21,6 +21,10 @@ Where the sequence has the user's other hand and the hands cross
 (``crossings``), how many the tracker met on the target (``crossings_met``) and how many of
 those it held (``crossings_held``); a failed run met them all and held none. A sequence without
 a crossing adds none of these keys.
+
+Beside the paper's figures, the tracking community's: the success plot's AUC and the average
+overlap with the hand's box (:mod:`~handsim.eval.scoring.overlap`), and VOT's reset protocol,
+failures per 100 frames and accuracy (:mod:`~handsim.eval.scoring.resets`).
 """
 
 from __future__ import annotations
@@ -29,7 +33,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from handsim.eval.scoring import crossings
+from handsim.eval.scoring import crossings, overlap, resets
 from handsim.world.camera import FRAME_H, FRAME_W
 
 #: OTB's precision threshold [px], and the thresholds of the stored precision curve.
@@ -148,7 +152,8 @@ def score_run(*, start: int, centroids: np.ndarray, on_hand: np.ndarray, lost: n
               speed: np.ndarray, posture: Sequence[str], light: np.ndarray,
               seconds: float, frame_size: tuple[int, int] = (FRAME_W, FRAME_H),
               failed_at: int | None = None, hand_boxes: np.ndarray | None = None,
-              other_boxes: np.ndarray | None = None) -> dict:
+              other_boxes: np.ndarray | None = None, answer_boxes: np.ndarray | None = None,
+              reset: tuple[np.ndarray, np.ndarray] | None = None) -> dict:
     """All per-run metrics of one tracker on one sequence (arrays indexed by frame).
 
     Rates (on-hand fraction, precision, centre error) are over the judged frames from the
@@ -157,7 +162,9 @@ def score_run(*, start: int, centroids: np.ndarray, on_hand: np.ndarray, lost: n
     nothing: it scores 0 in every metric, its centre error the miss error, and it is lost
     there (cause ``failed``). ``hand_boxes`` and ``other_boxes`` (N, 4) are the target's and
     the other hand's (x, y, w, h) boxes, zeros where not seen: with them, the crossing counts
-    (:func:`crossing_counts`) where the hands cross.
+    (:func:`crossing_counts`) where the hands cross. With ``hand_boxes`` and the tracker's
+    ``answer_boxes`` (N, 4), the overlap figures (:func:`overlap_figures`); with ``reset``
+    (codes, boxes of VOT's protocol, :mod:`~handsim.eval.scoring.resets`), its figures.
     """
     judged = judged_frames(visible, truth_centroids)
     judged[start] = True
@@ -188,7 +195,24 @@ def score_run(*, start: int, centroids: np.ndarray, on_hand: np.ndarray, lost: n
     if hand_boxes is not None and other_boxes is not None:
         run.update(crossing_counts(hand_boxes, other_boxes, on_target,
                                    None if failed_at is None else start))
+    if hand_boxes is not None and answer_boxes is not None:
+        run.update(overlap_figures(centroids, answer_boxes, answers, hand_boxes, judged, start,
+                                   frame_size))
+    if hand_boxes is not None and reset is not None:
+        run.update(resets.figures(*reset, hand_boxes, judged, frame_size))
     return run
+
+
+def overlap_figures(centroids: np.ndarray, answer_boxes: np.ndarray, answers: np.ndarray,
+                    hand_boxes: np.ndarray, judged: np.ndarray, start: int,
+                    frame_size: tuple[int, int]) -> dict:
+    """:func:`overlap.success` of a run: the IoU of its scored boxes with the hand's box on
+    the judged frames after ``start`` (a frame without an answer overlaps nothing)."""
+    scored = overlap.scored_boxes(centroids, answer_boxes, answers)
+    frames = np.asarray(judged, bool).copy()
+    frames[:start + 1] = False
+    return overlap.success(overlap.iou(scored[frames], np.asarray(hand_boxes, float)[frames],
+                                       frame_size))
 
 
 def crossing_counts(hand_boxes: np.ndarray, other_boxes: np.ndarray, on_target: np.ndarray,

@@ -17,12 +17,17 @@ from __future__ import annotations
 
 import time
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 from typing import Any, Protocol
 
 import numpy as np
 
 from handsim.errors import HandsimError
-from handsim.eval.scoring import score
+from handsim.eval.formats import result_files
+from handsim.eval.formats.sequence_ids import sequence_id
+from handsim.eval.scoring import resets, score
+from handsim.eval.scoring.replay import Replay
+from handsim.eval.scoring.trace import Trace
 from handsim.render.ground_truth import CRITERIA
 from tracker.api import Wrapped, check_result, private_frame
 
@@ -81,18 +86,27 @@ def failure(name: str, exc: BaseException) -> str:
 
 def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] | None = None,
                  seed: int | None = None, criterion: str = DEFAULT_CRITERION,
-                 observer: Observer | None = None, watch=None) -> list[dict]:
+                 observer: Observer | None = None, watch=None,
+                 replays: Mapping[str, Path] | None = None,
+                 traces: dict | None = None) -> list[dict]:
     """Render one sequence (a scenario name, path or object; ``seed`` default: the scenario's)
     and score each tracker on it; one run dict per tracker. ``observer`` watches it run;
     ``watch`` (a bench worker's :class:`handsim.eval.bench.workers.Watch`) makes the trackers,
     timing each call, and names the user trackers (``gone``: frame, line) that failed by ending
-    an earlier attempt at this sequence: they are not run again.
+    an earlier attempt at this sequence: they are not run again. ``replays`` names trackers
+    that answer from their result files (name: the folder holding them,
+    :mod:`~handsim.eval.scoring.replay`); a file that does not fit the sequence raises
+    :class:`HandsimError`. ``traces``, when given, receives each tracker's :class:`Trace`.
 
     Each run is scored by both criteria (``criteria``: ``hull`` and ``mask``); its top-level
     ``tracked_frames``, ``judged_frames``, ``on_hand_fraction``, ``lost_at`` and
-    ``lost_cause`` are those of ``criterion``. Where the environment tells of the user's other
-    hand (``info["other_hand_bbox"]``) and the hands cross, a run also holds the crossing counts
-    (:data:`~handsim.eval.scoring.score.CROSSING_KEYS`), by each criterion too.
+    ``lost_cause`` are those of ``criterion``. Beside them, the overlap figures
+    (:mod:`~handsim.eval.scoring.overlap`) and VOT's reset protocol
+    (:mod:`~handsim.eval.scoring.resets`: every tracker runs it in lockstep, a second instance
+    taking over from its first failure; a replay has it only from a VOT result file). Where the
+    environment tells of the user's other hand (``info["other_hand_bbox"]``) and the hands
+    cross, a run also holds the crossing counts (:data:`~handsim.eval.scoring.score.CROSSING_KEYS`),
+    by each criterion too.
     """
     import tracker
     from handsim.env import HandTrackingEnv
@@ -101,35 +115,50 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
     sc = env.scenario
     seed = sc.seed if seed is None else seed
     n = sc.frames
+    replays = dict(replays or {})
     made, failed = {}, {}
     make = tracker.make if watch is None else watch.make
+
+    def build(name: str):
+        if name in replays:
+            return Replay(result_files.find(replays[name], sequence_id(sc.name, seed)), name)
+        return make(name, **(params or {}).get(name, {}))
+
     for name in trackers:
         if watch is not None and name in watch.gone:
             failed[name] = watch.gone[name]
             continue
         try:
-            made[name] = make(name, **(params or {}).get(name, {}))
+            made[name] = build(name)
         except Exception as exc:
-            if not is_user(name):
+            if not is_user(name) or name in replays:
                 raise
             failed[name] = (0, failure(name, exc))
     # A user's tracker gets its own read-only copy of each frame (a Wrapped one makes it
     # itself), so that what it draws cannot change what the others see, nor their scores.
-    private = {name for name, t in made.items() if is_user(name) and not isinstance(t, Wrapped)}
+    private = {name for name, t in made.items()
+               if is_user(name) and not isinstance(t, (Wrapped, Replay))}
+
+    def guard(name: str, k: int, call, *args):
+        return _guard(made, failed, name, k, call, *args, strict=name in replays)
+
     truth = np.full((n, 2), np.nan)
     visible, over_face, speed, light = (np.zeros(n) for _ in range(4))
     posture: list[str] = []
-    # The target's and the other hand's boxes, for crossings; ``other`` stays None when the
-    # environment tells of no other hand.
+    # The target's and the other hand's boxes, for overlaps and crossings; ``other`` stays
+    # None when the environment tells of no other hand.
     boxes, other = np.zeros((n, 4), np.int64), None
-    out = {name: {"c": np.full((n, 2), np.nan), **{c: np.zeros(n, bool) for c in CRITERIA},
-                  "lost": np.zeros(n, bool), "s": 0.0} for name in trackers}
+    out = {name: Trace(n) for name in trackers}
+    frame_size = (0, 0)
     start = None
     action = np.zeros(2, np.float32)
     obs, info = env.reset(seed=seed)
+    now = [0]  # the frame being tracked, for the reset protocol's calls
     for k in range(n):
+        now[0] = k
         if k:
             obs, _, _, _, info = env.step(action)
+        frame_size = (obs.shape[1], obs.shape[0])
         truth[k] = info["hand_centroid"]
         visible[k], over_face[k] = info["hand_visible_fraction"], info["over_face"]
         speed[k], light[k] = float(np.hypot(*info["hand_velocity"])), info["light_gain"]
@@ -140,45 +169,58 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
             other[k] = info["other_hand_bbox"]
         if observer is not None:
             observer.frame(k, obs, info, env)
+        box = tuple(int(v) for v in info["hand_bbox"])
         if start is None:
             if visible[k] >= 1.0:
                 start = k
-                box = tuple(int(v) for v in info["hand_bbox"])
                 for name, t in list(made.items()):
+                    if name in replays:
+                        t.load(n - start)
                     shown = private_frame(obs) if name in private else obs
-                    r = _guard(made, failed, name, k, t.init, shown, box)
+                    r = guard(name, k, t.init, shown, box)
                     if r is not None:
                         if observer is not None:
                             observer.output(name, k, r)
-                        out[name]["c"][k] = truth[k]
-                        for c in CRITERIA:
-                            out[name][c][k] = True
+                        out[name].begin(k, truth[k], boxes[k])
+                        if name not in replays:
+                            out[name].protocol(
+                                n, lambda name=name: _remake(build, made, failed, name, now[0]),
+                                lambda fn, *a, name=name: guard(name, now[0], fn, *a),
+                                frame_size, k)
             continue
+        judged = bool(visible[k] > 0 and np.isfinite(truth[k]).all())
         for name, t in list(made.items()):
             t0 = time.perf_counter()
             shown = private_frame(obs) if name in private else obs
-            r = _guard(made, failed, name, k, t.update, shown)
-            out[name]["s"] += time.perf_counter() - t0
-            if r is not None:
-                out[name]["c"][k], out[name]["lost"][k] = r.centroid, r.lost
-                if observer is not None:
-                    observer.output(name, k, r)
+            r = guard(name, k, t.update, shown)
+            spent = t.seconds() if name in replays else time.perf_counter() - t0
+            if r is None:
+                continue
+            out[name].answer(k, r, spent)
+            if observer is not None:
+                observer.output(name, k, r)
+            if name in made and out[name].reset is not None:
+                reshown = private_frame(obs) if name in private else obs
+                out[name].reset.step(k, reshown, out[name].scored(k), boxes[k], judged,
+                                     visible[k] >= 1.0, box)
         names = list(made)
-        points = np.array([out[name]["c"][k] for name in names]).reshape(-1, 2)
+        points = np.array([out[name].c[k] for name in names]).reshape(-1, 2)
         for c in CRITERIA:
             for name, hit in zip(names, env.hand_contains(points, c), strict=True):
-                out[name][c][k] = hit
+                out[name].on[c][k] = hit
     if start is None:
         raise HandsimError(f"{sc.name}: the hand is never fully visible, nothing to track")
+    judged = score.judged_frames(visible, truth)
     runs = []
     for name in trackers:
         o = out[name]
-        by = {c: score.score_run(start=start, centroids=o["c"], on_hand=o[c], lost=o["lost"],
+        failed_at = failed[name][0] if name in failed else None
+        log = _reset_log(o, made.get(name), name in replays, failed_at, start, visible, judged)
+        by = {c: score.score_run(start=start, centroids=o.c, on_hand=o.on[c], lost=o.lost,
                                  truth_centroids=truth, visible=visible, over_face=over_face,
-                                 speed=speed, posture=posture, light=light, seconds=o["s"],
-                                 frame_size=(obs.shape[1], obs.shape[0]),
-                                 failed_at=failed[name][0] if name in failed else None,
-                                 hand_boxes=boxes, other_boxes=other)
+                                 speed=speed, posture=posture, light=light, seconds=o.seconds,
+                                 frame_size=frame_size, failed_at=failed_at, hand_boxes=boxes,
+                                 other_boxes=other, answer_boxes=o.box, reset=log)
               for c in CRITERIA}
         keys = (*score.CRITERION_KEYS, *score.CROSSING_KEYS)
         run = {"sequence": sc.name, "seed": seed, "type": sc.type, "tracker": name,
@@ -187,17 +229,54 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
         if name in failed:
             run["failed"] = failed[name][1]
         runs.append(run)
+        if traces is not None:
+            o.start, o.reset_codes = start, log
+            traces[name] = o
     return runs
 
 
-def _guard(made: dict, failed: dict, name: str, frame: int, call, *args):
+def _remake(build, made: dict, failed: dict, name: str, frame: int):
+    """A second instance of ``name`` for the reset protocol, or None if it is gone (a user's
+    tracker that cannot be made again fails as :func:`_guard` fails it)."""
+    if name not in made:
+        return None
+    try:
+        return build(name)
+    except Exception as exc:
+        if not is_user(name):
+            raise
+        del made[name]
+        failed[name] = (frame, failure(name, exc))
+        return None
+
+
+def _reset_log(o: Trace, made, replayed: bool, failed_at: int | None, start: int,
+               visible: np.ndarray, judged: np.ndarray):
+    """(codes, boxes) of the run's reset protocol: the replay's VOT file (or None), the worst
+    a tracker can do for a failed run, else the protocol run in lockstep."""
+    if replayed:
+        if made is None or made.reset is None:
+            return None
+        codes, got = made.reset
+        full = resets.ResetLog(len(visible))
+        full.codes[start:], full.boxes[start:] = codes, got
+        return full.codes, full.boxes
+    if failed_at is not None or o.reset is None:
+        return resets.worst(start, visible, judged)
+    return o.reset.log.codes, o.reset.log.boxes
+
+
+def _guard(made: dict, failed: dict, name: str, frame: int, call, *args, strict: bool = False):
     """``call(*args)``, its answer checked (:func:`tracker.api.check_result`), or None with
     ``name`` moved from ``made`` to ``failed`` if a user's tracker raises or answers out of
-    protocol (a built-in tracker's exception is a bug and propagates)."""
+    protocol (a built-in tracker's exception is a bug and propagates, as does any of a
+    ``strict`` one: a replay's file that does not fit)."""
+    if name not in made:
+        return None
     try:
         return check_result(name, call(*args))
     except Exception as exc:
-        if not is_user(name):
+        if not is_user(name) or strict:
             raise
         del made[name]
         failed[name] = (frame, failure(name, exc))

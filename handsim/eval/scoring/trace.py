@@ -1,0 +1,56 @@
+"""What one tracker answered on one sequence, frame by frame, as the bench's loop records it.
+
+The bench scores a run from its trace (:func:`handsim.eval.scoring.score.score_run`) and
+writes it as the tracker's result files (:mod:`handsim.eval.formats.result_files`): the boxes
+it is judged by, its time per frame and its run under VOT's reset protocol.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from handsim.eval.scoring import overlap, resets
+from handsim.render.ground_truth import CRITERIA
+
+
+class Trace:
+    """A tracker's answers on an ``n``-frame sequence (NaN before its start)."""
+
+    def __init__(self, n: int) -> None:
+        self.c = np.full((n, 2), np.nan)  # centroid [px]
+        self.box = np.full((n, 4), np.nan)  # reported box x, y, w, h [px]
+        self.lost = np.zeros(n, bool)
+        self.on = {c: np.zeros(n, bool) for c in CRITERIA}  # centroid on the hand, by criterion
+        self.times = np.zeros(n)  # [s] each update
+        self.seconds = 0.0  # [s] all updates, summed in frame order
+        self.reset: resets.ResetRun | None = None
+        self.start: int | None = None
+        #: (codes, boxes) of the reset protocol as scored, once the run is over (None: none).
+        self.reset_codes: tuple[np.ndarray, np.ndarray] | None = None
+
+    def begin(self, k: int, centroid: np.ndarray, truth_box: np.ndarray) -> None:
+        """The start at frame ``k``: the truth's centroid and box, on the hand."""
+        self.c[k], self.box[k] = centroid, truth_box
+        for c in CRITERIA:
+            self.on[c][k] = True
+
+    def protocol(self, n: int, make, call, frame_size: tuple[int, int], k: int) -> None:
+        """Run VOT's reset protocol beside this run from its start frame ``k``."""
+        self.reset = resets.ResetRun(n, make, call, frame_size)
+        self.reset.start(k)
+
+    def answer(self, k: int, result, seconds: float) -> None:
+        """The tracker's :class:`tracker.TrackResult` at frame ``k``, which took ``seconds``."""
+        self.c[k], self.box[k], self.lost[k] = result.centroid, result.box, result.lost
+        self.times[k] = seconds
+        self.seconds += seconds
+
+    def scored(self, k: int) -> np.ndarray:
+        """(4,) the box frame ``k`` is judged by (:func:`overlap.scored_boxes`), NaN if none."""
+        answered = not self.lost[k] and bool(np.isfinite(self.c[k]).all())
+        return overlap.scored_boxes(self.c[k:k + 1], self.box[k:k + 1], np.array([answered]))[0]
+
+    def scored_all(self) -> np.ndarray:
+        """(N, 4) :meth:`scored` of every frame."""
+        answered = ~self.lost & np.isfinite(self.c).all(axis=1)
+        return overlap.scored_boxes(self.c, self.box, answered)
