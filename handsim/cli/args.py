@@ -220,3 +220,17 @@ def over_plate(scenario, ns: argparse.Namespace):
         return scenario
     scene = replace(scenario.scene, plate=str(path.resolve()), plate_frames=ns.plate_frames)
     return replace(scenario, scene=scene)
+
+
+def suite_over_plate(ns: argparse.Namespace):
+    """The suite to run and its name: ``--suite`` as given, or its scenarios over ``--plate``
+    (named ``SUITE over PLATE``, so that its results are another run's)."""
+    if plate_path(ns) is None:
+        return ns.suite, ns.suite
+    from pathlib import Path
+
+    from handsim.eval.bench.runner import load_suite
+
+    scenarios = [over_plate(s, ns) for s in load_suite(ns.suite)[1]]
+    frames = "" if ns.plate_frames is None else "[{}:{}]".format(*ns.plate_frames)
+    return scenarios, f"{ns.suite} over {Path(ns.plate).name}{frames}"

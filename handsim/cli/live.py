@@ -17,6 +17,7 @@ SOURCE_HELP = ("0, /dev/video0, http://camera/video.mjpg (MJPEG), rtsp://camera/
                "or frames_dir/")
 SCORE_KEYS = ("sequence", "tracker", "criterion", "frames", "start", "tracked_frames",
               "judged_frames", "on_hand_fraction", "precision_20px", "mean_center_error_px",
+              "success_auc", "mean_iou", "vot_failures", "vot_failure_rate", "vot_accuracy",
               "ms_per_frame", "lost_at", "lost_cause")
 
 
@@ -187,14 +188,32 @@ def score(ns: argparse.Namespace) -> int:
     _check_masks(ns)
     with tracker_output_to_stderr():
         run = score_clip(ns.video, Path(ns.truth), ns.tracker,
-                         Path(ns.masks) if ns.masks else None, params, ns.criterion or "hull")
+                         Path(ns.masks) if ns.masks else None, params, ns.criterion or "hull",
+                         _results_file(ns))
     if ns.json:
         print(strict_json.dumps(run))
     else:
         for key in SCORE_KEYS + CROSSING_KEYS:
             if key in run:  # crossings: only where both hands' landmarks are beside the truth
-                print(f"{key:22s} {run[key]}")
+                v = run[key]
+                print(f"{key:22s} {round(v, 6) if isinstance(v, float) else v}")
     return 0
+
+
+def _results_file(ns: argparse.Namespace) -> Path | None:
+    """``--results``: a result file to score instead of running a tracker, checked."""
+    import tracker
+
+    if ns.results is None:
+        return None
+    path = Path(ns.results)
+    if not path.is_file():
+        raise HandsimError(f"--results {path} is not a file; give one tracker's result file for "
+                           "this clip (one box x,y,w,h a line from the start frame)")
+    if ns.tracker != tracker.DEFAULT or ns.params:
+        raise HandsimError("--results scores a file instead of a tracker: leave out --tracker "
+                           "and --params")
+    return path
 
 
 def record_plate(ns: argparse.Namespace) -> int:
@@ -270,5 +289,8 @@ def add_parsers(sub) -> None:
     s.add_argument("--criterion", choices=("hull", "mask"), default=None,
                    help="with --masks: inside the hand's convex hull (default) or on a hand "
                    "pixel; without masks a frame is judged by its true box")
+    s.add_argument("--results", default=None, metavar="FILE",
+                   help="score this result file (one box x,y,w,h or centre x,y a line from the "
+                   "start frame; nan or empty: lost) instead of running a tracker")
     s.add_argument("--json", action="store_true", help="print the metrics as one JSON line")
     s.set_defaults(func=score)

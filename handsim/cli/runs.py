@@ -13,18 +13,6 @@ from handsim.eval.formats import outputs, strict_json
 from handsim.world.factors import FACTORS
 
 
-def _suite_over_plate(ns: argparse.Namespace):
-    """The suite to run and its name: ``--suite`` as given, or its scenarios over ``--plate``
-    (named ``SUITE over PLATE``, so that its results are another run's)."""
-    if a.plate_path(ns) is None:
-        return ns.suite, ns.suite
-    from handsim.eval.bench.runner import load_suite
-
-    scenarios = [a.over_plate(s, ns) for s in load_suite(ns.suite)[1]]
-    frames = "" if ns.plate_frames is None else "[{}:{}]".format(*ns.plate_frames)
-    return scenarios, f"{ns.suite} over {Path(ns.plate).name}{frames}"
-
-
 def _suite_frames(suite) -> int:
     from handsim.eval.bench.runner import load_suite
 
@@ -68,15 +56,39 @@ def _say_failures(results: dict) -> None:
               f" {why[0]}", file=sys.stderr)
 
 
+def result_folders(folders: list[str]) -> dict[str, Path]:
+    """``--results`` folders by the tracker each names (the folder's name), checked."""
+    out: dict[str, Path] = {}
+    for text in folders:
+        folder = Path(text)
+        if not folder.is_dir():
+            raise HandsimError(f"--results {folder} is not a folder; give the folder of one "
+                               "tracker's result files (SEQ.txt for each sequence)")
+        name = folder.resolve().name
+        if name in out:
+            raise HandsimError(f"--results {out[name]} and {folder} are both named {name!r}; "
+                               "the folder's name names the tracker, so rename one")
+        out[name] = folder
+    return out
+
+
 def bench(ns: argparse.Namespace) -> int:
-    from handsim.eval.bench import gate, report, results, tables
+    import tracker
+    from handsim.eval.bench import gate, report, results, standard, tables
     from handsim.eval.bench.runner import bench
 
-    trackers = a.tracker_list(ns.trackers)
+    replays = result_folders(ns.results or [])
+    given = ns.trackers if ns.trackers is not None else "" if replays else ",".join(tracker.BENCH)
+    trackers = a.tracker_list(given)
     params = a.tracker_params(ns.params, trackers)
     run_kwargs = _run_kwargs(ns)
     baseline_path = Path(ns.baseline) if ns.baseline else None
-    out = _run_folder(ns, {"--baseline": baseline_path, "--plate": ns.plate and Path(ns.plate)})
+    out = _run_folder(ns, {"--baseline": baseline_path, "--plate": ns.plate and Path(ns.plate),
+                           **{f"--results {f}": f for f in replays.values()}})
+    for folder in replays.values():
+        if folder.resolve().is_relative_to(out.resolve()):
+            raise HandsimError(f"--results {folder} lies inside --out {out}, which this bench "
+                               "writes; copy the results elsewhere or give another --out")
     if ns.junit:
         out.mkdir(parents=True, exist_ok=True)  # the report may go inside it (--junit out/r.xml)
     junit = ns.junit and outputs.output_file("--junit", ns.junit, (".xml",))
@@ -84,20 +96,24 @@ def bench(ns: argparse.Namespace) -> int:
                            {"--out results": out / results.RESULTS, "--junit": junit})
     baseline = results.read(baseline_path) if baseline_path else None
     start = time.perf_counter()
-    suite, label = _suite_over_plate(ns)
+    suite, label = a.suite_over_plate(ns)
     with a.progress(_suite_frames(suite) * ns.seeds, f"bench {label}") as bar:
         res = bench(suite, trackers, ns.jobs, out, ns.resume, params, progress=bar.update,
-                    force=ns.force, name=label, status=_running(bar), **run_kwargs)
+                    force=ns.force, name=label, status=_running(bar), replays=replays,
+                    **run_kwargs)
     elapsed = time.perf_counter() - start
     for name, plot in ((results.TABLE2_PNG, tables.plot_table2),
-                       (results.PRECISION_PNG, tables.plot_precision)):
+                       (results.PRECISION_PNG, tables.plot_precision),
+                       (results.SUCCESS_PNG, standard.plot_success)):
         with outputs.atomic(out / name) as tmp:
             plot(res, tmp)
     page = report.write(out / results.REPORT_HTML, report.bench_page(res, out))
     print(tables.table2(res))
+    print("\n" + standard.table(res))
     print(f"\n{len(res['runs'])} runs on {len(res['sequences'])} sequences in {elapsed:.1f} s; "
           f"wrote {out / results.RESULTS}, {out / results.TABLE2_PNG}, "
-          f"{out / results.PRECISION_PNG}, {page}" + (f", {junit}" if junit else ""))
+          f"{out / results.PRECISION_PNG}, {out / results.SUCCESS_PNG}, {page}, the result "
+          f"files in {out / results.BOXES}" + (f", {junit}" if junit else ""))
     _say_failures(res)
     comparison = gate.compare(res, baseline, ns.tolerance) if baseline else None
     if junit:
@@ -187,9 +203,13 @@ def add_parsers(sub) -> None:
     import tracker
 
     b = sub.add_parser("bench", help="score trackers on a suite (the paper's Table 2)")
-    b.add_argument("--trackers", default=",".join(tracker.BENCH),
+    b.add_argument("--trackers", default=None,
                    help="comma-separated tracker names or import paths (mypkg.mymod:MyTracker);"
-                   f" default: {','.join(tracker.BENCH)}")
+                   f" default: {','.join(tracker.BENCH)}, or none with --results")
+    b.add_argument("--results", action="append", default=None, metavar="DIR",
+                   help="also score the result files in DIR (one per sequence, SEQ.txt, as OTB "
+                   "and GOT-10k toolkits write them; the folder's name names the tracker); "
+                   "may be given more than once")
     a.run_options(b)
     b.add_argument("--baseline", default=None,
                    help="a saved results.json to compare with; exit 1 on a regression")

@@ -20,7 +20,7 @@ from pathlib import Path
 
 from handsim.eval.bench import failure_strips as fs
 from handsim.eval.bench import results as res
-from handsim.eval.bench import tables
+from handsim.eval.bench import standard, tables
 from handsim.eval.bench.report_losses import MAX_BYTES, anchor, file_uri, losses
 from handsim.eval.formats.outputs import atomic
 
@@ -142,6 +142,13 @@ def precision(results: Mapping) -> str:
             f"</th><th>runs</th><th>lost the hand</th><th>failed</th></tr>{''.join(rows)}</table>")
 
 
+def standard_metrics(results: Mapping) -> str:
+    """The success, precision and VOT figures per tracker (:mod:`~handsim.eval.bench.standard`)."""
+    return (f"<h2 id='standard'>Standard metrics</h2>{markdown(standard.table(results))}"
+            "<p>Each run's result files (its boxes, times and VOT run, in OTB's and VOT's "
+            f"layouts) are in <code>{res.BOXES}/</code> beside the results.</p>")
+
+
 def failed(results: Mapping) -> str:
     """The failed runs (a user's tracker that could not be made or raised), one line each."""
     bad = [r for r in results["runs"] if r.get("failed")]
@@ -183,7 +190,8 @@ def summary(results: Mapping) -> str:
 
 
 NAV = ('<nav><a href="#where">where the hand was lost</a><a href="#losses">losses</a>'
-       '<a href="#precision">precision</a><a href="#failed">failed runs</a></nav>')
+       '<a href="#precision">precision</a><a href="#standard">standard metrics</a>'
+       '<a href="#failed">failed runs</a></nav>')
 
 
 def page(title: str, lead: str, sections: Sequence[str]) -> str:
@@ -206,7 +214,8 @@ def bench_page(results: Mapping, folder: Path) -> str:
     before = [overview(results)]
     after = [f"<h2>Table 2</h2>{markdown(tables.table2(results, crossings=False))}",
              plots(folder, [res.TABLE2_PNG]), precision(results),
-             plots(folder, [res.PRECISION_PNG]), *crossings(results), failed(results)]
+             plots(folder, [res.PRECISION_PNG]), standard_metrics(results),
+             plots(folder, [res.SUCCESS_PNG]), *crossings(results), failed(results)]
     return _with_losses(f"handtrack bench: {results['suite']}", summary(results), before,
                         after, results, folder)
 

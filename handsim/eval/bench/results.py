@@ -16,15 +16,19 @@ from pathlib import Path
 from handsim.errors import HandsimError
 from handsim.eval.scoring.score import CROSSING_KEYS
 
-SCHEMA_VERSION = 3
+SCHEMA_VERSION = 4
 RESULTS = "results.json"
 #: The pictures and the report drawn from a run's results, beside them.
 TABLE2_PNG, PRECISION_PNG, REPORT_HTML = "table2.png", "precision.png", "report.html"
-PICTURES = (TABLE2_PNG, PRECISION_PNG, REPORT_HTML)
+SUCCESS_PNG = "success.png"
+PICTURES = (TABLE2_PNG, PRECISION_PNG, SUCCESS_PNG, REPORT_HTML)
+#: The folder of every run's result files (one folder per tracker; OTB's and VOT's layouts).
+BOXES = "boxes"
 #: What a run record must hold, and the type of each value.
 RUN_KEYS = {"sequence": str, "type": str, "tracker": str, "frames": int, "start": int,
             "tracked_frames": int, "judged_frames": int, "on_hand_fraction": float,
-            "precision_20px": float, "ms_per_frame": float}
+            "precision_20px": float, "ms_per_frame": float, "success_auc": float,
+            "mean_iou": float, "success_frames": int}
 
 
 def identity(suite: str, trackers: Sequence[str], params: Mapping[str, dict],
@@ -101,6 +105,7 @@ def validate(path: Path, data: Mapping) -> list[dict]:
         plausible = (n == frames[name] and 0 <= start < n
                      and least <= tracked <= judged <= n - start
                      and 0 <= r["on_hand_fraction"] <= 1 and 0 <= r["precision_20px"] <= 1
+                     and 0 <= r["success_auc"] <= 1 and 0 <= r["mean_iou"] <= 1
                      and r["ms_per_frame"] >= 0)
         if not plausible:
             raise _fail(path, f"{where} ({name} / {r['tracker']}) has impossible values: "

@@ -13,16 +13,18 @@ finishes, so a resumed run keeps them.
 
 from __future__ import annotations
 
+import shutil
 from collections.abc import Callable, Mapping, Sequence
 from contextlib import closing
 from pathlib import Path
 
 from handsim.errors import HandsimError
-from handsim.eval.bench import executors, failure_strips, paper, results
-from handsim.eval.bench.results import RESULTS
+from handsim.eval.bench import executors, failure_strips, paper, results, standard
+from handsim.eval.bench.results import BOXES, RESULTS
 from handsim.eval.bench.workers import DEFAULT_S_PER_FRAME, Job, Watch
-from handsim.eval.formats import strict_json
+from handsim.eval.formats import result_files, strict_json
 from handsim.eval.formats.outputs import atomic
+from handsim.eval.formats.sequence_ids import sequence_id
 from handsim.eval.scoring import stats
 from handsim.eval.scoring.sequence import DEFAULT_CRITERION, check_trackers, run_sequence
 from handsim.render.ground_truth import CRITERIA
@@ -31,9 +33,12 @@ from tracker.registry import BENCH
 
 
 def suite_scenarios(suite: str) -> list[str]:
-    """Scenario names of a shipped suite, or the .toml files of a folder (or one file)."""
+    """Scenario names of a shipped suite, one shipped scenario (``quick/001``), or the .toml
+    files of a folder (or one file)."""
     if suite in SUITES:
         return scenario_names(suite)
+    if suite in scenario_names():
+        return [suite]
     path = Path(suite)
     if path.is_dir():
         files = sorted(str(p) for p in path.glob("*.toml"))
@@ -42,8 +47,8 @@ def suite_scenarios(suite: str) -> list[str]:
         return files
     if path.suffix == ".toml" and path.is_file():
         return [str(path)]
-    raise HandsimError(f"unknown suite {suite!r}: use quick, table1, extra, or a folder of "
-                       ".toml scenario files")
+    raise HandsimError(f"unknown suite {suite!r}: use {', '.join(SUITES)}, one shipped "
+                       "scenario such as quick/001, or a folder of .toml scenario files")
 
 
 def load_suite(suite: str | Sequence[Scenario]) -> tuple[list, list[Scenario]]:
@@ -72,19 +77,61 @@ def sequence_entries(scenarios: Sequence[Scenario], seeds: int = 1) -> list[dict
              "seeds": [(s.seed + k) % (MAX_SEED + 1) for k in range(seeds)]} for s in scenarios]
 
 
-def run_job(job: Job, watch: Watch | None = None) -> tuple[list[dict], dict[str, bytes]]:
+def check_replays(replays: Mapping[str, Path], trackers: Sequence[str],
+                  sequences: Sequence[Mapping]) -> None:
+    """One-line errors, before any work, for a result folder named as another tracker, or
+    without a file for a sequence (:func:`~handsim.eval.formats.result_files.find`)."""
+    for name, folder in replays.items():
+        if name in trackers:
+            raise HandsimError(f"results {folder} are named {name!r}, as a tracker of this run; "
+                               "rename the folder (its name names the tracker)")
+        if not folder.is_dir():
+            raise HandsimError(f"--results {folder} is not a folder; give a folder of result "
+                               "files, one per sequence (SEQ.txt)")
+        for s in sequences:
+            for seed in s["seeds"]:
+                result_files.find(folder, sequence_id(s["name"], seed))
+
+
+def run_job(job: Job, watch: Watch | None = None
+            ) -> tuple[list[dict], dict[str, bytes], dict[str, str]]:
     """One unit of work: a sequence x seed, every tracker in lockstep (picklable for workers);
     ``watch``: a worker's, that times and names each tracker call.
 
-    Its runs, and the failure strips and clips of those that lost the hand (file name: bytes,
-    made here, where the frames are, and written by the process that holds the results).
+    Its runs, the failure strips and clips of those that lost the hand (file name: bytes),
+    and every run's result files (path in ``boxes/``: text); made here, where the frames are,
+    and written by the process that holds the results.
     """
     log = failure_strips.FrameLog()
     if watch is not None:
         watch.inner = log  # the watch records each frame's number, then shows it to the log
+    traces: dict = {}
     runs = run_sequence(job.spec, list(job.trackers), job.params, job.seed, job.criterion,
-                        observer=log if watch is None else watch, watch=watch)
-    return runs, failure_strips.pictures(runs, log)
+                        observer=log if watch is None else watch, watch=watch,
+                        replays={name: Path(folder) for name, folder in job.replays},
+                        traces=traces)
+    texts = {}
+    for run in runs:
+        trace = traces.get(run["tracker"])
+        if trace is not None and not run.get("failed"):
+            sequence = sequence_id(run["sequence"], run["seed"])
+            for path, text in result_files.texts(sequence, trace).items():
+                texts[f"{_folder_name(run['tracker'])}/{path}"] = text
+    return runs, failure_strips.pictures(runs, log), texts
+
+
+def _folder_name(tracker: str) -> str:
+    """A tracker's folder in ``boxes/`` (an import path's ``:`` is not a file name)."""
+    return tracker.replace(":", ".").replace("/", ".")
+
+
+def write_texts(out: Path, texts: Mapping[str, str]) -> None:
+    """A finished job's result files, each written atomically under ``out/boxes``."""
+    for rel, text in texts.items():
+        path = out / BOXES / rel
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with atomic(path) as tmp:
+            tmp.write_text(text)
 
 
 def assemble(suite: str, trackers: Sequence[str], sequences: list[dict], runs: list[dict],
@@ -106,7 +153,7 @@ def assemble(suite: str, trackers: Sequence[str], sequences: list[dict], runs: l
         by_type[t][kind[name]] += sum(got) / len(got)
     by_type = {t: {ty: _number(v) for ty, v in row.items()} for t, row in by_type.items()}
     frames = {ty: sum(s["frames"] for s in sequences if s["type"] == ty) for ty in types}
-    return {
+    doc = {
         "schema_version": results.SCHEMA_VERSION,
         "run": results.identity(suite, trackers, params or {}, sequences, criterion),
         "suite": suite,
@@ -121,6 +168,8 @@ def assemble(suite: str, trackers: Sequence[str], sequences: list[dict], runs: l
         "paper": {"table1_frames": paper.FRAMES, "table2": paper.TABLE2,
                   "ms_per_frame": paper.MS_PER_FRAME},
     }
+    doc["standard"] = standard.by_tracker(doc)
+    return doc
 
 
 def _number(v: float) -> int | float:
@@ -140,8 +189,8 @@ def bench(suite: str | Sequence[Scenario] = "quick",
           progress: Callable[[int], None] | None = None, force: bool = False, seeds: int = 1,
           criterion: str = DEFAULT_CRITERION, executor: str = "local",
           address: str | None = None, name: str | None = None,
-          time_limit: float | None = None, status: Callable[[str], None] | None = None
-          ) -> dict:
+          time_limit: float | None = None, status: Callable[[str], None] | None = None,
+          replays: Mapping[str, Path] | None = None) -> dict:
     """Run the bench, writing ``out/results.json`` as sequences finish; returns the results.
 
     ``suite`` is a suite name, folder or file, or a list of scenarios (then ``name`` names
@@ -151,15 +200,23 @@ def bench(suite: str | Sequence[Scenario] = "quick",
     both). A user's tracker has ``time_limit`` seconds per run (default: ``DEFAULT_S_PER_FRAME``
     a frame of the sequence), else its run fails; ``status`` is told, as jobs run, which
     sequence and frame each is at. A failed run (``failed``) is run again on ``resume``.
+    ``replays`` adds trackers that answer from result files (name: their folder,
+    :mod:`~handsim.eval.formats.result_files`), scored as the others; every run's own result
+    files are written into ``out/boxes/TRACKER/``.
     """
     if criterion not in CRITERIA:
         raise HandsimError(f"--criterion must be one of {', '.join(CRITERIA)}, got {criterion!r}")
     executors.check(executor, address)  # before any file is written
     trackers = list(trackers)
-    check_trackers(trackers, params)
+    replays = {t: Path(f) for t, f in (replays or {}).items()}
+    if trackers or not replays:
+        check_trackers(trackers, params)
     label = suite if isinstance(suite, str) else (name or "scenarios")
     specs, scenarios = load_suite(suite)
     sequences = sequence_entries(scenarios, seeds)
+    check_replays(replays, trackers, sequences)
+    params = {**(params or {}), **{t: {"results": str(f.resolve())} for t, f in replays.items()}}
+    trackers += list(replays)
     path = out / RESULTS
     run = results.identity(label, trackers, params or {}, sequences, criterion)
     runs = [r for r in results.previous_runs(path, run, resume, force) if not r.get("failed")]
@@ -168,6 +225,7 @@ def bench(suite: str | Sequence[Scenario] = "quick",
         for stale in (RESULTS, *results.PICTURES):
             (out / stale).unlink(missing_ok=True)
         failure_strips.clear(out)
+        shutil.rmtree(out / BOXES, ignore_errors=True)
     done = {(r["sequence"], r.get("seed"), r["tracker"]) for r in runs}
     todo = []
     for spec, s, entry in zip(specs, scenarios, sequences, strict=True):
@@ -176,15 +234,17 @@ def bench(suite: str | Sequence[Scenario] = "quick",
             if missing:
                 limit = time_limit or s.frames * DEFAULT_S_PER_FRAME
                 todo.append(Job(spec, seed, tuple(missing), params, criterion, s.name,
-                                s.frames, limit))
+                                s.frames, limit, replays=tuple(
+                                    (t, str(f)) for t, f in replays.items() if t in missing)))
             elif progress:
                 progress(s.frames)
     write_json(path, assemble(label, trackers, sequences, runs, params, criterion))
     # Longest first, so that the last job to finish is a short one.
     todo.sort(key=lambda job: -job.frames)
     with closing(executors.run(run_job, todo, executor, jobs, address, status)) as finished:
-        for job, (new, pictures) in finished:
+        for job, (new, pictures, texts) in finished:
             failure_strips.write(out, new, pictures)
+            write_texts(out, texts)
             runs += new
             write_json(path, assemble(label, trackers, sequences, runs, params, criterion))
             if progress:

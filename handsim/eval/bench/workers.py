@@ -47,6 +47,8 @@ class Job:
     time_limit: float  # [s] a user tracker's time per run (make, init and every update)
     #: (tracker, frame, line): user trackers that ended an earlier attempt at this job.
     gone: tuple[tuple[str, int, str], ...] = ()
+    #: (tracker, folder): trackers that answer from their result files in that folder.
+    replays: tuple[tuple[str, str], ...] = ()
 
     def without(self, name: str, frame: int, why: str) -> Job:
         """This job again, ``name`` recorded as failed at ``frame`` (saying ``why``)."""

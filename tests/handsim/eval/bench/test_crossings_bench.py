@@ -24,7 +24,9 @@ def _run(sequence, tracker, tracked=40, **more):
             "start": 0, "tracked_frames": tracked, "judged_frames": 40,
             "on_hand_fraction": tracked / 40, "precision_20px": 1.0,
             "precision_curve": [1.0] * 26, "mean_center_error_px": 3.0, "ms_per_frame": 1.0,
-            "lost_at": None if tracked == 40 else tracked, "lost_cause": None, **more}
+            "success_curve": [0.5] * 21, "success_auc": 0.5, "mean_iou": 0.5,
+            "success_frames": 39, "lost_at": None if tracked == 40 else tracked,
+            "lost_cause": None, **more}
 
 
 def _results(runs):
