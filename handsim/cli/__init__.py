@@ -7,11 +7,12 @@ judged exactly), ``score`` (a tracker on an annotated clip), ``record-plate`` (a
 camera, checked), ``render`` (a scenario to video, truth CSV and contact sheet), ``fidelity``
 (the sim-to-real gap), ``anatomy`` (hand proportions from landmark files, beside the rig's),
 ``postures`` and ``list`` (the shipped scenarios), ``twin`` (a scenario that replays a real
-clip). User mistakes print one line and exit with status 2, without a traceback.
+clip), ``export`` (a suite as an OTB, GOT-10k or VOT dataset). User mistakes print one line
+and exit with status 2, without a traceback.
 
 One module per family: :mod:`~.runs` (bench, sweep, stress), :mod:`~.clips` (render,
 fidelity, anatomy, postures, list), :mod:`~.live` (track, score, record-plate), :mod:`~.twin`
-(twin); :mod:`~.args` holds the shared argument types.
+(twin), :mod:`~.datasets` (export); :mod:`~.args` holds the shared argument types.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ import os
 import signal
 import sys
 
-from handsim.cli import args, clips, live, runs, twin, validate
+from handsim.cli import args, clips, datasets, live, runs, twin, validate
 from handsim.cli.args import EXIT_BROKEN_PIPE, EXIT_INTERRUPTED, EXIT_USER_ERROR
 from handsim.errors import HandsimError
 
@@ -37,6 +38,7 @@ def build_parser() -> argparse.ArgumentParser:
     clips.add_parsers(sub)
     twin.add_parsers(sub)
     validate.add_parsers(sub)
+    datasets.add_parsers(sub)
     return parser
 
 
@@ -67,8 +69,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"handtrack: error: {exc}", file=sys.stderr)
         return EXIT_USER_ERROR
     except KeyboardInterrupt:
-        print("handtrack: interrupted; what finished is saved (bench and sweep: rerun with "
-              "--resume)", file=sys.stderr)
+        print("handtrack: interrupted; what finished is saved (bench, sweep and export: rerun "
+              "with --resume)", file=sys.stderr)
         return EXIT_INTERRUPTED
     except BrokenPipeError:  # the reader (``| head``) has gone: stop quietly
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
