@@ -173,3 +173,16 @@ class DrawerSubclass(Tracker):
             frame[int(y):int(y + h), int(x):int(x + w)] = (255, 0, 255)
         return TrackResult((x + w / 2, y + h / 2), self.box, np.zeros((0, 2), np.float32),
                            np.zeros(0, np.int8), False)
+
+
+class OnlyOnce(HoldStill):
+    """HoldStill that refuses to be made twice in a process (``OnlyOnce.made`` counts): a
+    tracker whose second instance, which VOT's protocol makes, cannot start."""
+
+    made = 0
+
+    def __init__(self) -> None:
+        super().__init__()
+        OnlyOnce.made += 1
+        if OnlyOnce.made > 1:
+            raise RuntimeError("only one instance")

@@ -168,6 +168,9 @@ def run_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--time-limit", type=positive_seconds_any, default=None, metavar="S",
                    help="seconds a user's tracker may take per run, else its run fails "
                    "(default: 1 s a frame of the sequence, 300 s for a quick one)")
+    p.add_argument("--no-vot", action="store_true",
+                   help="leave out VOT's reset protocol (a second instance of each tracker, "
+                   "started again after each failure): for trackers whose instances share state")
     p.add_argument("--executor", choices=("local", "ray"), default="local",
                    help="local processes (default) or a Ray cluster (pip install '.[ray]')")
     p.add_argument("--address", default=None,

@@ -35,7 +35,7 @@ def _run_kwargs(ns: argparse.Namespace) -> dict:
 
     executors.check(ns.executor, ns.address)
     return {"seeds": ns.seeds, "criterion": ns.criterion, "executor": ns.executor,
-            "address": ns.address, "time_limit": ns.time_limit}
+            "address": ns.address, "time_limit": ns.time_limit, "vot": not ns.no_vot}
 
 
 def _running(bar):
@@ -59,11 +59,8 @@ def _say_failures(results: dict) -> None:
 def result_folders(folders: list[str]) -> dict[str, Path]:
     """``--results`` folders by the tracker each names (the folder's name), checked."""
     out: dict[str, Path] = {}
-    for text in folders:
+    for text in folders:  # each is checked, with its files, by the bench
         folder = Path(text)
-        if not folder.is_dir():
-            raise HandsimError(f"--results {folder} is not a folder; give the folder of one "
-                               "tracker's result files (SEQ.txt for each sequence)")
         name = folder.resolve().name
         if name in out:
             raise HandsimError(f"--results {out[name]} and {folder} are both named {name!r}; "
@@ -85,10 +82,6 @@ def bench(ns: argparse.Namespace) -> int:
     baseline_path = Path(ns.baseline) if ns.baseline else None
     out = _run_folder(ns, {"--baseline": baseline_path, "--plate": ns.plate and Path(ns.plate),
                            **{f"--results {f}": f for f in replays.values()}})
-    for folder in replays.values():
-        if folder.resolve().is_relative_to(out.resolve()):
-            raise HandsimError(f"--results {folder} lies inside --out {out}, which this bench "
-                               "writes; copy the results elsewhere or give another --out")
     if ns.junit:
         out.mkdir(parents=True, exist_ok=True)  # the report may go inside it (--junit out/r.xml)
     junit = ns.junit and outputs.output_file("--junit", ns.junit, (".xml",))

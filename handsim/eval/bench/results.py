@@ -32,15 +32,17 @@ RUN_KEYS = {"sequence": str, "type": str, "tracker": str, "frames": int, "start"
 
 
 def identity(suite: str, trackers: Sequence[str], params: Mapping[str, dict],
-             sequences: Sequence[Mapping], criterion: str) -> dict:
-    """What makes two bench runs the same run (their results may be merged or resumed)."""
+             sequences: Sequence[Mapping], criterion: str, vot: bool = True) -> dict:
+    """What makes two bench runs the same run (their results may be merged or resumed); a
+    run without VOT's protocol (``vot`` False) says so."""
     return {"suite": suite, "trackers": list(trackers),
             "params": {t: dict(params.get(t, {})) for t in trackers},
-            "sequences": [dict(s) for s in sequences], "criterion": criterion}
+            "sequences": [dict(s) for s in sequences], "criterion": criterion,
+            **({} if vot else {"vot": False})}
 
 
 def describe_difference(old: Mapping, new: Mapping) -> str:
-    for key in ("suite", "trackers", "criterion", "params"):
+    for key in ("suite", "trackers", "criterion", "params", "vot"):
         if old.get(key) != new.get(key):
             return f"{key} {old.get(key)!r}, not {new.get(key)!r}"
     return "other sequences or seeds"

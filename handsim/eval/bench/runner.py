@@ -78,10 +78,14 @@ def sequence_entries(scenarios: Sequence[Scenario], seeds: int = 1) -> list[dict
 
 
 def check_replays(replays: Mapping[str, Path], trackers: Sequence[str],
-                  sequences: Sequence[Mapping]) -> None:
-    """One-line errors, before any work, for a result folder named as another tracker, or
-    without a file for a sequence (:func:`~handsim.eval.formats.result_files.find`)."""
+                  sequences: Sequence[Mapping], out: Path) -> None:
+    """One-line errors, before any work, for a result folder named as another tracker, inside
+    the ``boxes/`` this run writes, or without a file for a sequence
+    (:func:`~handsim.eval.formats.result_files.find`)."""
     for name, folder in replays.items():
+        if folder.resolve().is_relative_to((out / BOXES).resolve()):
+            raise HandsimError(f"--results {folder} lies inside {out / BOXES}, which this bench "
+                               "writes; copy the results elsewhere or give another --out")
         if name in trackers:
             raise HandsimError(f"results {folder} are named {name!r}, as a tracker of this run; "
                                "rename the folder (its name names the tracker)")
@@ -109,13 +113,13 @@ def run_job(job: Job, watch: Watch | None = None
     runs = run_sequence(job.spec, list(job.trackers), job.params, job.seed, job.criterion,
                         observer=log if watch is None else watch, watch=watch,
                         replays={name: Path(folder) for name, folder in job.replays},
-                        traces=traces)
+                        traces=traces, vot=job.vot)
     texts = {}
     for run in runs:
         trace = traces.get(run["tracker"])
         if trace is not None and not run.get("failed"):
             sequence = sequence_id(run["sequence"], run["seed"])
-            for path, text in result_files.texts(sequence, trace).items():
+            for path, text in trace.files(sequence).items():
                 texts[f"{_folder_name(run['tracker'])}/{path}"] = text
     return runs, failure_strips.pictures(runs, log), texts
 
@@ -125,8 +129,14 @@ def _folder_name(tracker: str) -> str:
     return tracker.replace(":", ".").replace("/", ".")
 
 
-def write_texts(out: Path, texts: Mapping[str, str]) -> None:
-    """A finished job's result files, each written atomically under ``out/boxes``."""
+def write_texts(out: Path, runs: Sequence[Mapping], texts: Mapping[str, str]) -> None:
+    """A finished job's result files, each written atomically under ``out/boxes``, after
+    those an earlier run left for its runs are removed (a run that failed writes none)."""
+    for run in runs:
+        where = result_files.paths(out / BOXES / _folder_name(run["tracker"]),
+                                   sequence_id(run["sequence"], run["seed"]))
+        for path in (where.boxes, where.times, where.reset):
+            path.unlink(missing_ok=True)
     for rel, text in texts.items():
         path = out / BOXES / rel
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -136,7 +146,7 @@ def write_texts(out: Path, texts: Mapping[str, str]) -> None:
 
 def assemble(suite: str, trackers: Sequence[str], sequences: list[dict], runs: list[dict],
              params: Mapping[str, dict] | None = None,
-             criterion: str = DEFAULT_CRITERION) -> dict:
+             criterion: str = DEFAULT_CRITERION, vot: bool = True) -> dict:
     """The results document: runs in a fixed order, per-type sums of Table 2 (each sequence's
     mean over its seeds) and their 95 % intervals (:mod:`handsim.eval.scoring.stats`)."""
     order = {s["name"]: i for i, s in enumerate(sequences)}
@@ -155,7 +165,7 @@ def assemble(suite: str, trackers: Sequence[str], sequences: list[dict], runs: l
     frames = {ty: sum(s["frames"] for s in sequences if s["type"] == ty) for ty in types}
     doc = {
         "schema_version": results.SCHEMA_VERSION,
-        "run": results.identity(suite, trackers, params or {}, sequences, criterion),
+        "run": results.identity(suite, trackers, params or {}, sequences, criterion, vot),
         "suite": suite,
         "criterion": criterion,
         "trackers": list(trackers),
@@ -190,7 +200,7 @@ def bench(suite: str | Sequence[Scenario] = "quick",
           criterion: str = DEFAULT_CRITERION, executor: str = "local",
           address: str | None = None, name: str | None = None,
           time_limit: float | None = None, status: Callable[[str], None] | None = None,
-          replays: Mapping[str, Path] | None = None) -> dict:
+          replays: Mapping[str, Path] | None = None, vot: bool = True) -> dict:
     """Run the bench, writing ``out/results.json`` as sequences finish; returns the results.
 
     ``suite`` is a suite name, folder or file, or a list of scenarios (then ``name`` names
@@ -202,7 +212,8 @@ def bench(suite: str | Sequence[Scenario] = "quick",
     sequence and frame each is at. A failed run (``failed``) is run again on ``resume``.
     ``replays`` adds trackers that answer from result files (name: their folder,
     :mod:`~handsim.eval.formats.result_files`), scored as the others; every run's own result
-    files are written into ``out/boxes/TRACKER/``.
+    files are written into ``out/boxes/TRACKER/``. ``vot`` False leaves VOT's reset protocol
+    out (each tracker runs alone in its process: for a tracker whose instances share state).
     """
     if criterion not in CRITERIA:
         raise HandsimError(f"--criterion must be one of {', '.join(CRITERIA)}, got {criterion!r}")
@@ -214,11 +225,11 @@ def bench(suite: str | Sequence[Scenario] = "quick",
     label = suite if isinstance(suite, str) else (name or "scenarios")
     specs, scenarios = load_suite(suite)
     sequences = sequence_entries(scenarios, seeds)
-    check_replays(replays, trackers, sequences)
+    check_replays(replays, trackers, sequences, out)
     params = {**(params or {}), **{t: {"results": str(f.resolve())} for t, f in replays.items()}}
     trackers += list(replays)
     path = out / RESULTS
-    run = results.identity(label, trackers, params or {}, sequences, criterion)
+    run = results.identity(label, trackers, params or {}, sequences, criterion, vot)
     runs = [r for r in results.previous_runs(path, run, resume, force) if not r.get("failed")]
     out.mkdir(parents=True, exist_ok=True)
     if force:  # the replaced run's pictures must not stand beside the new results
@@ -235,18 +246,19 @@ def bench(suite: str | Sequence[Scenario] = "quick",
                 limit = time_limit or s.frames * DEFAULT_S_PER_FRAME
                 todo.append(Job(spec, seed, tuple(missing), params, criterion, s.name,
                                 s.frames, limit, replays=tuple(
-                                    (t, str(f)) for t, f in replays.items() if t in missing)))
+                                    (t, str(f)) for t, f in replays.items() if t in missing),
+                                vot=vot))
             elif progress:
                 progress(s.frames)
-    write_json(path, assemble(label, trackers, sequences, runs, params, criterion))
+    write_json(path, assemble(label, trackers, sequences, runs, params, criterion, vot))
     # Longest first, so that the last job to finish is a short one.
     todo.sort(key=lambda job: -job.frames)
     with closing(executors.run(run_job, todo, executor, jobs, address, status)) as finished:
         for job, (new, pictures, texts) in finished:
             failure_strips.write(out, new, pictures)
-            write_texts(out, texts)
+            write_texts(out, new, texts)
             runs += new
-            write_json(path, assemble(label, trackers, sequences, runs, params, criterion))
+            write_json(path, assemble(label, trackers, sequences, runs, params, criterion, vot))
             if progress:
                 progress(job.frames)
-    return assemble(label, trackers, sequences, runs, params, criterion)
+    return assemble(label, trackers, sequences, runs, params, criterion, vot)

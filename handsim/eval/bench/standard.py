@@ -46,8 +46,9 @@ def _f(v, fmt: str) -> str:
 def table(results: Mapping) -> str:
     """Markdown: the standard figures per tracker (:func:`by_tracker`)."""
     fig = results.get("standard") or by_tracker(results)
-    lines = ["Standard metrics, all frames pooled: success AUC (OTB's success plot, IoU with the "
-             "hand's box over 21 thresholds), average overlap (GOT-10k's AO), precision at 20 px; "
+    lines = ["Standard metrics, all frames pooled as GOT-10k pools them: success AUC (OTB's 21 "
+             "thresholds of IoU with the hand's box), average overlap (GOT-10k's AO), precision "
+             "at 20 px; "
              f"VOT's protocol (re-initialised {resets.SKIP_FRAMES} frames after each failure, "
              "IoU 0): failures per 100 frames and accuracy (mean IoU, "
              f"the {resets.BURN_IN} frames after each start not counted).", "",
@@ -64,19 +65,14 @@ def table(results: Mapping) -> str:
 def plot_success(results: Mapping, path: Path) -> None:
     """OTB's success plot: the share of frames whose IoU exceeds each threshold, per tracker,
     its AUC in the legend."""
-    plt = tables._pyplot()
+    plt = tables.pyplot()
     fig = results.get("standard") or by_tracker(results)
     figure, ax = plt.subplots(figsize=(6, 4.5), dpi=100)
     for t in results["trackers"]:
         f = fig[t]
         ax.plot(overlap.SUCCESS_THRESHOLDS, np.asarray(f["success_curve"]),
                 label=f"{t} [{f['success_auc']:.3f}]")
-    ax.set_xlabel("overlap threshold (IoU with the hand's box)")
-    ax.set_ylabel("success rate (share of frames)")
     ax.set_xlim(0, 1)
-    ax.set_ylim(0, 1)
-    ax.set_title(f"Success, suite '{results['suite']}'")
-    ax.legend(fontsize=8)
-    figure.tight_layout()
-    figure.savefig(path)
-    plt.close(figure)
+    tables.curve_plot(plt, figure, ax, ("overlap threshold (IoU with the hand's box)",
+                                        "success rate (share of frames)"),
+                      f"Success, suite '{results['suite']}' [AUC]", path)

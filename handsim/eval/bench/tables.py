@@ -136,7 +136,7 @@ def parse_table2(text: str) -> dict[str, dict[str, int]]:
     return out
 
 
-def _pyplot():
+def pyplot():
     import matplotlib
 
     matplotlib.use("Agg")
@@ -147,7 +147,7 @@ def _pyplot():
 
 def plot_table2(results: Mapping, path: Path) -> None:
     """Grouped bars: share of each type's frames tracked, ours (solid) beside the paper's."""
-    plt = _pyplot()
+    plt = pyplot()
     types = list(results["frames_by_type"])
     trackers = results["trackers"]
     x = np.arange(len(types))
@@ -201,7 +201,7 @@ def pooled_precision(runs: Sequence[Mapping]) -> tuple[np.ndarray, float, float 
 def plot_precision(results: Mapping, path: Path) -> None:
     """OTB precision curves: share of judged frames within a centre-error threshold, per
     tracker (frames without an answer and failed runs count as misses)."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(6, 4.5), dpi=100)
     for t in results["trackers"]:
         runs = [r for r in results["runs"] if r["tracker"] == t]
@@ -210,10 +210,17 @@ def plot_precision(results: Mapping, path: Path) -> None:
         curve, p20, _ = pooled_precision(runs)
         ax.plot(score.CURVE_PX, curve, label=f"{t} [{p20:.2f} at 20 px]")
     ax.axvline(score.PRECISION_PX, color="grey", lw=0.8, ls="--")
-    ax.set_xlabel("centre error threshold [px]")
-    ax.set_ylabel("precision (share of frames)")
+    curve_plot(plt, fig, ax, ("centre error threshold [px]", "precision (share of frames)"),
+               f"Precision, suite '{results['suite']}'", path)
+
+
+def curve_plot(plt, fig, ax, labels: tuple[str, str], title: str, path: Path) -> None:
+    """Finish and save a plot of shares against a threshold (precision, success): axis
+    labels, shares from 0 to 1, a legend, written to ``path`` and closed."""
+    ax.set_xlabel(labels[0])
+    ax.set_ylabel(labels[1])
     ax.set_ylim(0, 1)
-    ax.set_title(f"Precision, suite '{results['suite']}'")
+    ax.set_title(title)
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path)
@@ -251,7 +258,7 @@ def figure3(tracker: str, param: str, values: Sequence, by_value: Sequence[Mappi
 
 
 def plot_figure3(param: str, fig3: Mapping, path: Path) -> None:
-    plt = _pyplot()
+    plt = pyplot()
     types, values, heights = fig3["types"], fig3["values"], np.array(fig3["heights"])
     x = np.arange(len(types))
     width = 0.8 / len(values)

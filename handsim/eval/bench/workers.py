@@ -49,6 +49,7 @@ class Job:
     gone: tuple[tuple[str, int, str], ...] = ()
     #: (tracker, folder): trackers that answer from their result files in that folder.
     replays: tuple[tuple[str, str], ...] = ()
+    vot: bool = True  # VOT's reset protocol beside each run
 
     def without(self, name: str, frame: int, why: str) -> Job:
         """This job again, ``name`` recorded as failed at ``frame`` (saying ``why``)."""

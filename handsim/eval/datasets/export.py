@@ -37,6 +37,7 @@ from handsim.eval.formats import strict_json
 from handsim.eval.formats.clip_writer import rollout
 from handsim.eval.formats.outputs import atomic, partial_name
 from handsim.eval.formats.sequence_ids import sequence_id, sequence_ids
+from handsim.eval.scoring import score
 from handsim.eval.scoring.sequence import DEFAULT_CRITERION
 from handsim.io.opencv_paths import opencv_name
 from handsim.world.scenario import Scenario
@@ -45,7 +46,6 @@ MANIFEST = "handsim_export.json"  # the root's record of the run that wrote it
 MANIFEST_VERSION = 1
 JPEG_QUALITY = 95  # [0-100] cv2.imwrite's quality: no visible loss beside the sensor's noise
 PARTIAL = ".partial-"  # in the hidden name of a file or folder still being written
-FULL = 1.0  # the hand's visible fraction at the bench's start frame
 
 
 @dataclass(frozen=True)
@@ -146,7 +146,7 @@ def write_sequence(job: Job, watch: Watch | None = None, *, root: str, fmt: str,
             if watch is not None:
                 watch.frame(k, obs, info, env)
             if start is None:
-                if info["hand_visible_fraction"] < FULL:
+                if not score.fully_visible(info["hand_visible_fraction"]):
                     continue
                 start, size = k, (obs.shape[1], obs.shape[0])
             write_frame(tmp / layout.frame_name(k - start + 1, image), obs, image)

@@ -31,6 +31,7 @@ from handsim.errors import HandsimError
 #: with a box (TRACKED) is a tracked frame.
 INIT, FAILURE, SKIPPED, TRACKED = 1, 2, 0, -1
 _SEP = re.compile(r"[,\s]+")
+SHOWN = 60  # [characters] of a bad line quoted in its error
 #: The line written for a frame without an answer: a box without area, which OTB's and
 #: GOT-10k's toolkits score as overlapping nothing (they take NaN for a number and average it).
 LOST_LINE = "0,0,0,0"
@@ -68,22 +69,29 @@ def _numbers(path: Path, k: int, line: str) -> list[float] | None:
     try:
         return [float(v) for v in _SEP.split(text.strip(","))]
     except ValueError:
-        raise HandsimError(f"{path} line {k}: {text[:60]!r} is not numbers; a line is x,y,w,h, "
-                           "x,y, nan or empty") from None
+        raise HandsimError(f"{path} line {k}: {text[:SHOWN]!r} is not numbers; a line is "
+                           "x,y,w,h, x,y, nan or empty") from None
 
 
 def _lines(path: Path, expect: int, what: str) -> list[str]:
     try:
-        text = path.read_bytes().decode("utf-8")
+        text = path.read_bytes().decode("utf-8-sig")  # a byte-order mark (Notepad) is dropped
     except UnicodeDecodeError:
         raise HandsimError(f"{path} is not a text file of {what}") from None
+    except OSError as exc:
+        raise HandsimError(f"cannot read {path}: {exc.strerror or exc}") from None
     lines = text.splitlines()
     while len(lines) > expect and not lines[-1].strip():
         lines.pop()  # trailing empty lines are the end of the file, not lost frames
     if len(lines) != expect:
-        raise HandsimError(f"{path} has {len(lines)} lines, its sequence {expect} frames from "
-                           "its start (line 1 is the start frame; handtrack export writes them)")
+        raise HandsimError(f"{path} has {_count(len(lines), 'line')}, its sequence "
+                           f"{_count(expect, 'frame')} from its start (line 1 is the start "
+                           "frame; handtrack export writes them)")
     return lines
+
+
+def _count(n: int, what: str) -> str:
+    return f"{n} {what}{'' if n == 1 else 's'}"
 
 
 def read_answers(path: Path, expect: int) -> list[tuple[float, ...] | None]:
@@ -98,6 +106,9 @@ def read_answers(path: Path, expect: int) -> list[tuple[float, ...] | None]:
             raise HandsimError(f"{path} line {k}: {len(v)} numbers; a line is x,y,w,h (a box), "
                                "x,y (a centre), nan or empty (no answer)")
         lost = v is None or len(v) == 1 or not all(map(math.isfinite, v)) or not any(v)
+        if not lost and len(v) == 4 and min(v[2], v[3]) < 0:
+            raise HandsimError(f"{path} line {k}: width and height must not be negative, got "
+                               f"{v[2]:g} x {v[3]:g}")
         out.append(None if lost else tuple(v))
     return out
 
@@ -119,14 +130,17 @@ def read_reset(path: Path, expect: int) -> tuple[np.ndarray, np.ndarray]:
     boxes = np.full((expect, 4), np.nan)
     for k, line in enumerate(_lines(path, expect, "a VOT run"), 1):
         v = _numbers(path, k, line)
-        if v is not None and len(v) == 1 and v[0] in (INIT, FAILURE,
-                                                      SKIPPED):
+        if v is not None and len(v) == 1 and v[0] in (INIT, FAILURE, SKIPPED):
             codes[k - 1] = int(v[0])
         elif v is not None and len(v) == 4:
             boxes[k - 1] = v
+        elif v is not None and len(v) >= 6 and len(v) % 2 == 0:  # a polygon: its bounds
+            xy = np.reshape(v, (-1, 2))
+            boxes[k - 1] = (*xy.min(axis=0), *(xy.max(axis=0) - xy.min(axis=0)))
         else:
-            raise HandsimError(f"{path} line {k}: {line.strip()[:60]!r}; a VOT line is a box "
-                               "x,y,w,h or a code 1 (initialised), 2 (failed), 0 (skipped)")
+            raise HandsimError(f"{path} line {k}: {line.strip()[:SHOWN]!r}; a VOT line is a box "
+                               "x,y,w,h, a polygon x1,y1,x2,y2,..., or a code 1 (initialised), 2 "
+                               "(failed), 0 (skipped)")
     if codes[0] != INIT:
         raise HandsimError(f"{path} line 1: a VOT run starts with 1 (initialised)")
     return codes, boxes
@@ -152,19 +166,3 @@ def paths(folder: Path, sequence: str) -> Files:
     return Files(folder / f"{sequence}.txt", folder / f"{sequence}_time.txt",
                  folder / "baseline" / sequence / f"{sequence}_001.txt")
 
-
-def texts(sequence: str, trace) -> dict[str, str]:
-    """A run's result files (path inside the tracker's folder: text) from its
-    :class:`~handsim.eval.scoring.trace.Trace`: the boxes it was judged by (line 1 the start
-    box), its time per frame, and its VOT reset run where it had one."""
-    s = trace.start
-    boxes = trace.scored_all()[s:]
-    boxes[0] = trace.box[s]
-    where = paths(Path(), sequence)
-    out = {str(where.boxes): box_lines(boxes), str(where.times): time_lines(trace.times[s:])}
-    if trace.reset_codes is not None:
-        codes, got = trace.reset_codes
-        got = got[s:].copy()
-        got[0] = trace.box[s]
-        out[str(where.reset)] = reset_lines(codes[s:], got)
-    return out

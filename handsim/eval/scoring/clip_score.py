@@ -125,7 +125,7 @@ def _start_box(box: np.ndarray, w: int, h: int, truth_path: Path, k: int) -> tup
 def _restart_box(truth, k: int, size: tuple[int, int]) -> tuple[int, ...] | None:
     """The box a re-initialisation at frame ``k`` starts from: the true box clipped to the
     frame, where the target is fully visible and large enough; else None."""
-    if not truth.visible[k] >= 1.0 or not np.isfinite(truth.box[k]).all():
+    if not score.fully_visible(truth.visible[k]) or not np.isfinite(truth.box[k]).all():
         return None
     try:
         return _start_box(truth.box[k], *size, Path(), k)

@@ -5,10 +5,12 @@ here is its reported box's size centred on that centroid (:func:`scored_boxes`),
 result file of boxes scores as the run that wrote it. IoU follows GOT-10k's toolkit
 (``got10k.utils.metrics.rect_iou`` with the frame as bound): each box is first brought into
 the frame, its left and top edges clipped to 0 and its width and height to what is left of
-the frame; a box without area overlaps nothing. The success curve is OTB's: the share of frames
-whose IoU exceeds each of 21 thresholds from 0 to 1, and its area under the curve (AUC) is the
-curve's mean. The frames scored are GOT-10k's: every judged frame after the start frame (the
-start box is the truth's), a frame without an answer overlapping nothing.
+the frame; a box without area overlaps nothing. The success curve has OTB's thresholds: the
+share of frames whose IoU exceeds each of 21 from 0 to 1, and its area under the curve (AUC) is
+the curve's mean. The frames scored, and their pooling over a suite, are GOT-10k's: every
+judged frame after the start frame (the start box is the truth's), a frame without an answer
+overlapping nothing. (OTB's own toolkit also scores the start frame and frames without the
+target, and averages per-sequence curves.)
 """
 
 from __future__ import annotations

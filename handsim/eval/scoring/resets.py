@@ -105,14 +105,17 @@ def pooled(runs) -> dict:
 class ResetRun:
     """The protocol run beside a tracker's own: it follows the tracker's answers until their
     first failure, then drives a second instance (``make()``, made then), re-initialised on
-    the true box after each failure. ``call(fn, *args)`` calls a tracker method and returns
-    its :class:`tracker.TrackResult`, or None if the tracker is gone (a user's that failed)."""
+    the true box after each failure. ``call(fn, *args)`` calls a method of that instance and
+    returns its :class:`tracker.TrackResult`, or None if the instance has failed (a user's
+    tracker that raised): from that frame (``gone_at``) the protocol scores it as a tracker that
+    never answers, and the tracker's own run goes on."""
 
     def __init__(self, n: int, make, call, frame_size: tuple[int, int]) -> None:
         self.log = ResetLog(n)
         self.make, self.call, self.frame_size = make, call, frame_size
         self.tracker = None
         self.follows = True  # the tracker's own answers are this run's until a failure
+        self.gone_at: int | None = None
 
     def start(self, k: int) -> None:
         self.log.init(k)
@@ -122,34 +125,44 @@ class ResetRun:
         """Frame ``k``: ``own_box`` is the tracker's own scored box (used while following);
         ``start_box`` the (x, y, w, h) a re-initialisation starts from (when due)."""
         log = self.log
+        if self.gone_at is not None:
+            return
         if self.follows:
             log.track(k, own_box, truth_box, judged, self.frame_size)
             self.follows = not log.failed
         elif log.due(k, fully_visible):
             if self.tracker is None:
                 self.tracker = self.make()
-            if self.tracker is not None and self.call(self.tracker.init, frame, start_box):
+            if self.tracker is None or self.call(self.tracker.init, frame, start_box) is None:
+                self.gone_at = k
+            else:
                 log.init(k)
-        elif log.failed or self.tracker is None:
+        elif log.failed:
             log.skip(k)
         else:
             r = self.call(self.tracker.update, frame)
             if r is None:
+                self.gone_at = k
                 return
             box = overlap.scored_boxes(np.array([r.centroid], float), np.array([r.box], float),
                                        np.array([not r.lost]))[0]
             log.track(k, box, truth_box, judged, self.frame_size)
 
+    def finish(self, fully: np.ndarray, judged: np.ndarray) -> ResetLog:
+        """The log, the frames from a failed instance's ``gone_at`` scored as never answered
+        (``fully``: (N,) frames where the hand is fully visible)."""
+        if self.gone_at is not None:
+            never_answers(self.log, self.gone_at, fully, judged)
+        return self.log
 
-def worst(start: int, visible: np.ndarray, judged: np.ndarray
-          ) -> tuple[np.ndarray, np.ndarray]:
-    """(codes, boxes) of a tracker that never answers, under the protocol: it fails at each
-    judged frame it is due, from ``start`` (how a run that failed is scored)."""
-    n = len(visible)
-    log = ResetLog(n)
-    log.init(start)
-    for k in range(start + 1, n):
-        if log.due(k, visible[k] >= 1.0):
+
+def never_answers(log: ResetLog, first: int, fully: np.ndarray, judged: np.ndarray) -> None:
+    """``log`` from frame ``first`` on as a tracker that never answers would have it: failing
+    at each judged frame it tracks, started again when due (at a frame of ``fully``, where
+    the hand is fully visible)."""
+    log.codes[first:], log.boxes[first:] = BEFORE, np.nan
+    for k in range(first, len(log.codes)):
+        if log.due(k, bool(fully[k])):
             log.init(k)
         elif log.failed:
             log.skip(k)
@@ -157,4 +170,13 @@ def worst(start: int, visible: np.ndarray, judged: np.ndarray
             log.codes[k], log.wait_until = FAILURE, k + SKIP_FRAMES
         else:
             log.codes[k] = TRACKED
+
+
+def worst(start: int, fully: np.ndarray, judged: np.ndarray
+          ) -> tuple[np.ndarray, np.ndarray]:
+    """(codes, boxes) of a tracker that never answers, under the protocol, from ``start``
+    (how a run that failed is scored; ``fully``: frames where the hand is fully visible)."""
+    log = ResetLog(len(fully))
+    log.init(start)
+    never_answers(log, start + 1, fully, judged)
     return log.codes, log.boxes

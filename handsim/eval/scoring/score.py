@@ -36,6 +36,8 @@ import numpy as np
 from handsim.eval.scoring import crossings, overlap, resets
 from handsim.world.camera import FRAME_H, FRAME_W
 
+#: The visible fraction of a hand seen whole: a tracker starts on the first such frame.
+FULLY_VISIBLE = 1.0
 #: OTB's precision threshold [px], and the thresholds of the stored precision curve.
 PRECISION_PX = 20.0
 CURVE_PX = np.arange(0, 51, 2.0)
@@ -52,9 +54,15 @@ CRITERION_KEYS = ("tracked_frames", "judged_frames", "on_hand_fraction", "lost_a
 CROSSING_KEYS = ("crossings", "crossings_met", "crossings_held")
 
 
+def fully_visible(visible) -> np.ndarray | bool:
+    """Whether the hand is whole in the frame (a visible fraction of 1): where a tracker is
+    started, or started again by VOT's protocol."""
+    return np.asarray(visible) >= FULLY_VISIBLE
+
+
 def start_frame(visible: np.ndarray) -> int | None:
     """First frame where the hand is fully visible, or None."""
-    full = np.flatnonzero(np.asarray(visible) >= 1.0)
+    full = np.flatnonzero(fully_visible(visible))
     return int(full[0]) if len(full) else None
 
 

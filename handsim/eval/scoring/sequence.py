@@ -88,7 +88,7 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
                  seed: int | None = None, criterion: str = DEFAULT_CRITERION,
                  observer: Observer | None = None, watch=None,
                  replays: Mapping[str, Path] | None = None,
-                 traces: dict | None = None) -> list[dict]:
+                 traces: dict | None = None, vot: bool = True) -> list[dict]:
     """Render one sequence (a scenario name, path or object; ``seed`` default: the scenario's)
     and score each tracker on it; one run dict per tracker. ``observer`` watches it run;
     ``watch`` (a bench worker's :class:`handsim.eval.bench.workers.Watch`) makes the trackers,
@@ -97,6 +97,7 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
     that answer from their result files (name: the folder holding them,
     :mod:`~handsim.eval.scoring.replay`); a file that does not fit the sequence raises
     :class:`HandsimError`. ``traces``, when given, receives each tracker's :class:`Trace`.
+    ``vot`` False leaves VOT's reset protocol out (no second instances, no VOT figures).
 
     Each run is scored by both criteria (``criteria``: ``hull`` and ``mask``); its top-level
     ``tracked_frames``, ``judged_frames``, ``on_hand_fraction``, ``lost_at`` and
@@ -142,6 +143,30 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
     def guard(name: str, k: int, call, *args):
         return _guard(made, failed, name, k, call, *args, strict=name in replays)
 
+    # A user's second instance (VOT's protocol) that fails ends the protocol only: its frames
+    # from there score as never answered, with the line saying why; the run itself goes on.
+    vot_failed: dict[str, str] = {}
+
+    def protocol_call(name: str):
+        def call(fn, *args):
+            try:
+                return check_result(name, fn(*args))
+            except Exception as exc:
+                if not is_user(name):
+                    raise
+                vot_failed[name] = f"{failure(name, exc)} (its second instance, at frame {now[0]})"
+                return None
+        return call
+
+    def remake(name: str):
+        try:
+            return build(name)
+        except Exception as exc:
+            if not is_user(name):
+                raise
+            vot_failed[name] = f"{failure(name, exc)} (its second instance, at frame {now[0]})"
+            return None
+
     truth = np.full((n, 2), np.nan)
     visible, over_face, speed, light = (np.zeros(n) for _ in range(4))
     posture: list[str] = []
@@ -171,7 +196,7 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
             observer.frame(k, obs, info, env)
         box = tuple(int(v) for v in info["hand_bbox"])
         if start is None:
-            if visible[k] >= 1.0:
+            if score.fully_visible(visible[k]):
                 start = k
                 for name, t in list(made.items()):
                     if name in replays:
@@ -182,11 +207,9 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
                         if observer is not None:
                             observer.output(name, k, r)
                         out[name].begin(k, truth[k], boxes[k])
-                        if name not in replays:
-                            out[name].protocol(
-                                n, lambda name=name: _remake(build, made, failed, name, now[0]),
-                                lambda fn, *a, name=name: guard(name, now[0], fn, *a),
-                                frame_size, k)
+                        if vot and name not in replays:
+                            out[name].protocol(n, lambda name=name: remake(name),
+                                               protocol_call(name), frame_size, k)
             continue
         judged = bool(visible[k] > 0 and np.isfinite(truth[k]).all())
         for name, t in list(made.items()):
@@ -202,7 +225,7 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
             if name in made and out[name].reset is not None:
                 reshown = private_frame(obs) if name in private else obs
                 out[name].reset.step(k, reshown, out[name].scored(k), boxes[k], judged,
-                                     visible[k] >= 1.0, box)
+                                     bool(score.fully_visible(visible[k])), box)
         names = list(made)
         points = np.array([out[name].c[k] for name in names]).reshape(-1, 2)
         for c in CRITERIA:
@@ -215,7 +238,8 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
     for name in trackers:
         o = out[name]
         failed_at = failed[name][0] if name in failed else None
-        log = _reset_log(o, made.get(name), name in replays, failed_at, start, visible, judged)
+        log = None if not vot else _reset_log(o, made.get(name), name in replays, failed_at,
+                                              start, score.fully_visible(visible), judged)
         by = {c: score.score_run(start=start, centroids=o.c, on_hand=o.on[c], lost=o.lost,
                                  truth_centroids=truth, visible=visible, over_face=over_face,
                                  speed=speed, posture=posture, light=light, seconds=o.seconds,
@@ -228,6 +252,8 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
                "criteria": {c: {k: by[c][k] for k in keys if k in by[c]} for c in CRITERIA}}
         if name in failed:
             run["failed"] = failed[name][1]
+        elif name in vot_failed:
+            run["vot_failed"] = vot_failed[name]
         runs.append(run)
         if traces is not None:
             o.start, o.reset_codes = start, log
@@ -235,35 +261,21 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
     return runs
 
 
-def _remake(build, made: dict, failed: dict, name: str, frame: int):
-    """A second instance of ``name`` for the reset protocol, or None if it is gone (a user's
-    tracker that cannot be made again fails as :func:`_guard` fails it)."""
-    if name not in made:
-        return None
-    try:
-        return build(name)
-    except Exception as exc:
-        if not is_user(name):
-            raise
-        del made[name]
-        failed[name] = (frame, failure(name, exc))
-        return None
-
-
 def _reset_log(o: Trace, made, replayed: bool, failed_at: int | None, start: int,
-               visible: np.ndarray, judged: np.ndarray):
+               fully: np.ndarray, judged: np.ndarray):
     """(codes, boxes) of the run's reset protocol: the replay's VOT file (or None), the worst
     a tracker can do for a failed run, else the protocol run in lockstep."""
     if replayed:
         if made is None or made.reset is None:
             return None
         codes, got = made.reset
-        full = resets.ResetLog(len(visible))
+        full = resets.ResetLog(len(fully))
         full.codes[start:], full.boxes[start:] = codes, got
         return full.codes, full.boxes
     if failed_at is not None or o.reset is None:
-        return resets.worst(start, visible, judged)
-    return o.reset.log.codes, o.reset.log.boxes
+        return resets.worst(start, fully, judged)
+    log = o.reset.finish(fully, judged)
+    return log.codes, log.boxes
 
 
 def _guard(made: dict, failed: dict, name: str, frame: int, call, *args, strict: bool = False):
@@ -271,8 +283,6 @@ def _guard(made: dict, failed: dict, name: str, frame: int, call, *args, strict:
     ``name`` moved from ``made`` to ``failed`` if a user's tracker raises or answers out of
     protocol (a built-in tracker's exception is a bug and propagates, as does any of a
     ``strict`` one: a replay's file that does not fit)."""
-    if name not in made:
-        return None
     try:
         return check_result(name, call(*args))
     except Exception as exc:

@@ -7,8 +7,11 @@ it is judged by, its time per frame and its run under VOT's reset protocol.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
+from handsim.eval.formats import result_files
 from handsim.eval.scoring import overlap, resets
 from handsim.render.ground_truth import CRITERIA
 
@@ -54,3 +57,18 @@ class Trace:
         """(N, 4) :meth:`scored` of every frame."""
         answered = ~self.lost & np.isfinite(self.c).all(axis=1)
         return overlap.scored_boxes(self.c, self.box, answered)
+
+    def files(self, sequence: str) -> dict[str, str]:
+        """The run's result files (path inside the tracker's folder: text,
+        :mod:`~handsim.eval.formats.result_files`): the boxes it was judged by (line 1 the
+        start box), its time per frame, and its VOT reset run where it had one."""
+        s = self.start
+        boxes = self.scored_all()[s:]
+        boxes[0] = self.box[s]
+        where = result_files.paths(Path(), sequence)
+        out = {str(where.boxes): result_files.box_lines(boxes),
+               str(where.times): result_files.time_lines(self.times[s:])}
+        if self.reset_codes is not None:
+            codes, got = self.reset_codes
+            out[str(where.reset)] = result_files.reset_lines(codes[s:], got[s:])
+        return out

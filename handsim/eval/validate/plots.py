@@ -17,7 +17,7 @@ REAL_COLOUR, TWIN_COLOUR, JUDGED_COLOUR = "#3b6fb6", "#e08a2c", "#d5d9e0"
 MARKERS = ("o", "s", "^", "D", "v", "P", "X")
 
 
-def _pyplot():
+def pyplot():
     import matplotlib
 
     matplotlib.use("Agg")
@@ -37,7 +37,7 @@ def plot_tracker(tracker: str, pairs: Sequence[Mapping], judged: Mapping[str, in
     """Paired bars per clip: real (blue) and twin (orange) frames until the first loss of
     ``tracker``, over the clip's judged frames (grey); a star where the twin reproduces the
     real loss."""
-    plt = _pyplot()
+    plt = pyplot()
     mine = [p for p in pairs if p["tracker"] == tracker]
     x = np.arange(len(mine))
     fig, ax = plt.subplots(figsize=(max(6.0, 1.1 * len(mine) + 2), 4.5), dpi=100)
@@ -64,7 +64,7 @@ def plot_tracker(tracker: str, pairs: Sequence[Mapping], judged: Mapping[str, in
 def plot_overview(doc: Mapping, path: Path) -> None:
     """Left: each tracker's total, real beside twin (tau in the title). Right: every pair's
     twin length against its real length, the window of agreement shaded about twin = real."""
-    plt = _pyplot()
+    plt = pyplot()
     real, twin = doc["totals"]["real"], doc["totals"]["twin"]
     names = list(real)
     x = np.arange(len(names))

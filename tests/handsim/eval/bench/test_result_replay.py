@@ -98,7 +98,7 @@ def test_results_that_do_not_fit_get_one_line(benched, tmp_path, capsys):
     assert code == 2 and f"{folder / 'a-s4.txt'} has 3 lines" in err
     code, err = _cli(*base, "--results", str(root / "run" / "boxes" / "fof"), "--out",
                      str(root / "run"), "--force", capsys=capsys)
-    assert code == 2 and "lies inside --out" in err
+    assert code == 2 and "lies inside" in err and "which this bench writes" in err
     fof = shutil.copytree(root / "run" / "boxes" / "fof", tmp_path / "x" / "fof")
     code, err = _cli(*base, "--trackers", "fof", "--results", str(fof), "--out",
                      str(tmp_path / "o3"), capsys=capsys)
@@ -106,3 +106,14 @@ def test_results_that_do_not_fit_get_one_line(benched, tmp_path, capsys):
     assert not (tmp_path / "o1" / "results.json").exists()
     saved = json.loads((root / "run" / "results.json").read_text())
     assert len(saved["runs"]) == len(benched[3]["runs"])  # the refused run wrote nothing there
+
+
+def test_a_rerun_leaves_no_result_files_of_runs_that_now_have_none(tmp_path):
+    from handsim.eval.bench.runner import write_texts
+
+    old = tmp_path / "boxes" / "mine" / "a-s3.txt"
+    old.parent.mkdir(parents=True)
+    old.write_text("1,2,3,4\n")
+    run = {"tracker": "mine", "sequence": "a", "seed": 3, "failed": "tracker mine: raised"}
+    write_texts(tmp_path, [run], {})
+    assert not old.exists()

@@ -33,7 +33,7 @@ def test_trailing_empty_lines_end_the_file(tmp_path):
     ("1,2,3,4\n1,2,x,4\n", "line 2: '1,2,x,4' is not numbers"),
     ("1,2,3,4\n1,2,3\n", "line 2: 3 numbers"),
     ("1,2,3,4\n7\n", "line 2: one number 7"),
-    ("1,2,3,4\n", "has 1 lines, its sequence 2 frames"),
+    ("1,2,3,4\n", "has 1 line, its sequence 2 frames"),
     ("1,2,3,4\n" * 3, "has 3 lines, its sequence 2 frames"),
 ])
 def test_a_file_that_does_not_fit_is_refused_naming_file_and_line(tmp_path, text, message):
@@ -46,6 +46,7 @@ def test_a_file_that_does_not_fit_is_refused_naming_file_and_line(tmp_path, text
 def test_written_boxes_read_back_exactly(tmp_path):
     rng = np.random.default_rng(0)
     boxes = rng.uniform(-5, 600, (50, 4))
+    boxes[:, 2:] = np.abs(boxes[:, 2:])
     boxes[7] = np.nan
     got = rf.read_answers(_file(tmp_path, rf.box_lines(boxes)), 50)
     assert got[7] is None
@@ -80,3 +81,20 @@ def test_files_are_found_in_otb_got10k_and_vot_layouts(tmp_path):
     assert rf.find(tmp_path / "got", "s-s1") == rf.Files(got, got_t, vot)
     with pytest.raises(HandsimError, match=r"no result file for sequence t-s1 \(t-s1.txt"):
         rf.find(tmp_path / "otb", "t-s1")
+
+
+def test_a_byte_order_mark_and_windows_line_ends_are_read(tmp_path):
+    path = tmp_path / "notepad.txt"
+    path.write_bytes("\ufeff1,2,3,4\r\n5,6,7,8\r\n".encode())
+    assert rf.read_answers(path, 2) == [(1, 2, 3, 4), (5, 6, 7, 8)]
+
+
+def test_a_negative_size_is_refused(tmp_path):
+    with pytest.raises(HandsimError, match="line 2: width and height must not be negative"):
+        rf.read_answers(_file(tmp_path, "1,2,3,4\n10,10,-20,5\n"), 2)
+
+
+def test_a_vot_polygon_is_read_as_its_bounds(tmp_path):
+    codes, boxes = rf.read_reset(_file(tmp_path, "1\n10,20,30,20,30,50,10,50\n"), 2)
+    assert codes.tolist() == [resets.INIT, resets.TRACKED]
+    assert boxes[1].tolist() == [10.0, 20.0, 20.0, 30.0]

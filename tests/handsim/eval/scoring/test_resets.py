@@ -91,7 +91,7 @@ def test_a_restart_waits_for_the_hand_to_be_fully_visible():
 
 def test_a_tracker_that_never_answers_fails_whenever_it_can():
     n = 20
-    codes, boxes = resets.worst(0, np.ones(n), np.ones(n, bool))
+    codes, boxes = resets.worst(0, np.ones(n, bool), np.ones(n, bool))
     # Start at 0, fail at 1, skip 2-5, start at 6, fail at 7, ... start at 18, fail at 19.
     assert np.flatnonzero(codes == resets.FAILURE).tolist() == [1, 7, 13, 19]
     assert np.flatnonzero(codes == resets.INIT).tolist() == [0, 6, 12, 18]
