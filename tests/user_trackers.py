@@ -175,8 +175,25 @@ class DrawerSubclass(Tracker):
                            np.zeros(0, np.int8), False)
 
 
-class OnlyOnce(HoldStill):
-    """HoldStill that refuses to be made twice in a process (``OnlyOnce.made`` counts): a
+class Drifts(HoldStill):
+    """HoldStill whose answer drifts right by ``step`` px a frame: it leaves any hand within a
+    few frames, and does so again after each start (VOT's protocol fails it again and again)."""
+
+    def __init__(self, step: float = 12.0) -> None:
+        super().__init__()
+        self.step = step
+
+    def init(self, frame, box):
+        super().init(frame, box)
+        self.size = (box[2], box[3])
+
+    def update(self, frame):
+        self.centre = (self.centre[0] + self.step, self.centre[1])
+        return (self.centre[0] - self.size[0] / 2, self.centre[1] - self.size[1] / 2, *self.size)
+
+
+class OnlyOnce(Drifts):
+    """Drifts that refuses to be made twice in a process (``OnlyOnce.made`` counts): a
     tracker whose second instance, which VOT's protocol makes, cannot start."""
 
     made = 0

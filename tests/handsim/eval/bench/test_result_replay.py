@@ -16,14 +16,14 @@ from handsim.eval.formats.sequence_ids import sequence_id
 
 @pytest.fixture(scope="module")
 def benched(tmp_path_factory):
-    """Every built-in tracker and a user's that holds still, benched on a short suite."""
+    """Every built-in tracker and a user's that drifts off the hand, on a short suite."""
     root = tmp_path_factory.mktemp("replay")
     suite = root / "suite"
     suite.mkdir()
-    (suite / "a.toml").write_text('frames = 45\nseed = 3\nperson = "wei"\n')
-    (suite / "b.toml").write_text('frames = 45\nseed = 4\nperson = "mei"\n[motion]\n'
+    (suite / "a.toml").write_text('frames = 30\nseed = 3\nperson = "wei"\n')
+    (suite / "b.toml").write_text('frames = 30\nseed = 4\nperson = "mei"\n[motion]\n'
                                   'speed = "quick"\n')
-    trackers = [*tracker.names(), "user_trackers:HoldStill"]
+    trackers = [*tracker.names(), "user_trackers:Drifts"]
     res = bench(str(suite), trackers, jobs=1, out=root / "run", seeds=2)
     return root, suite, trackers, res
 
@@ -52,18 +52,18 @@ def test_every_trackers_result_files_score_as_its_run(benched, tmp_path):
         assert again["standard"][name] == res["standard"][t]
 
 
-def test_a_tracker_that_holds_still_fails_and_is_started_again(benched):
+def test_a_tracker_that_drifts_off_fails_and_is_started_again(benched):
     root, _, _, res = benched
-    runs = [r for r in res["runs"] if r["tracker"] == "user_trackers:HoldStill"]
+    runs = [r for r in res["runs"] if r["tracker"] == "user_trackers:Drifts"]
     assert sum(r["vot_failures"] for r in runs) >= 1
     seq = next(r for r in runs if r["vot_failures"])
-    lines = (root / "run" / "boxes" / "user_trackers.HoldStill" / "baseline" /
+    lines = (root / "run" / "boxes" / "user_trackers.Drifts" / "baseline" /
              (s := sequence_id(seq["sequence"], seq["seed"])) / f"{s}_001.txt").read_text()
     codes = [ln for ln in lines.splitlines() if "," not in ln]
     assert codes[0] == "1" and "2" in codes
     after = lines.splitlines()[lines.splitlines().index("2"):][:6]
     assert after == ["2", "0", "0", "0", "0", "1"]  # 5 frames on, started again
-    assert res["standard"]["user_trackers:HoldStill"]["vot_failure_rate"] > 0
+    assert res["standard"]["user_trackers:Drifts"]["vot_failure_rate"] > 0
 
 
 def test_result_files_without_a_vot_run_have_no_robustness(benched, tmp_path):

@@ -19,20 +19,20 @@ def _without(run: dict, *keys: str) -> dict:
 
 
 def test_the_protocol_changes_none_of_a_runs_own_figures(short):
-    s = short("quick/101", frames=90)
-    names = [*tracker.names(), "user_trackers:HoldStill"]
+    s = short("quick/101", frames=50)
+    names = [*tracker.names(), "user_trackers:Drifts"]
     beside = run_sequence(s, names)
     alone = run_sequence(s, names, vot=False)
     for a, b in zip(beside, alone, strict=True):
         assert all(k not in b for k in VOT_KEYS)
         assert _without(a, *VOT_KEYS) == _without(b), a["tracker"]
-    held = next(r for r in beside if r["tracker"] == "user_trackers:HoldStill")
-    assert held["vot_failures"] >= 1  # the protocol really ran a second instance here
+    drifts = next(r for r in beside if r["tracker"] == "user_trackers:Drifts")
+    assert drifts["vot_failures"] >= 2  # the protocol really ran a second instance here
 
 
 def test_a_second_instance_that_cannot_be_made_ends_the_protocol_only(short, monkeypatch):
     monkeypatch.setattr(user_trackers.OnlyOnce, "made", 0)
-    s = short("quick/101", frames=90)
+    s = short("quick/101", frames=50)
     run = run_sequence(s, ["user_trackers:OnlyOnce"])[0]
     monkeypatch.setattr(user_trackers.OnlyOnce, "made", 0)
     alone = run_sequence(s, ["user_trackers:OnlyOnce"], vot=False)[0]
