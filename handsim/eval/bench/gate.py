@@ -100,8 +100,10 @@ def junit(results: Mapping, comparison: Comparison | None = None) -> ET.ElementT
                              time=f"{r['ms_per_frame'] * r['frames'] / 1000:.3f}")
         props = ET.SubElement(case, "properties")
         for key in ("type", "frames", "tracked_frames", "judged_frames", "on_hand_fraction",
-                    "precision_20px", "lost_at", "lost_cause"):
-            ET.SubElement(props, "property", name=key, value=str(r.get(key)))
+                    "precision_20px", "lost_at", "lost_cause", "success_auc", "mean_iou",
+                    "vot_failures", "vot_accuracy"):
+            if key in r:  # a replay without a VOT run has no VOT figures
+                ET.SubElement(props, "property", name=key, value=str(r[key]))
         why = r.get("failed")
         old = base.get((r["sequence"], r.get("seed"), r["tracker"]))
         if why:
