@@ -229,7 +229,7 @@ def bench(suite: str | Sequence[Scenario] = "quick",
     params = {**(params or {}), **{t: {"results": str(f.resolve())} for t, f in replays.items()}}
     trackers += list(replays)
     path = out / RESULTS
-    run = results.identity(label, trackers, params or {}, sequences, criterion, vot)
+    run = results.identity(label, trackers, params, sequences, criterion, vot)
     runs = [r for r in results.previous_runs(path, run, resume, force) if not r.get("failed")]
     out.mkdir(parents=True, exist_ok=True)
     if force:  # the replaced run's pictures must not stand beside the new results

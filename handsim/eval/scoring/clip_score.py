@@ -24,7 +24,7 @@ from handsim.eval.formats.masks import check_masks_match, load_masks
 from handsim.eval.formats.truth_csv import read_truth
 from handsim.eval.scoring import overlap, resets, score
 from handsim.eval.scoring.replay import Replay
-from handsim.eval.scoring.sequence import failure, is_user
+from handsim.eval.scoring.sequence import failure, is_user, second_failure
 from handsim.io.video import image_files
 from tracker.api import MIN_BOX_PX, ProtocolError, check_result
 from tracker.registry import DEFAULT
@@ -54,14 +54,9 @@ def score_clip(video: str, truth_path: Path, tracker_name: str = DEFAULT,
     boxes = hand_boxes(video, truth_path, truth)
     if results is not None:
         tracker_name = results.stem
-        times = results.with_name(f"{results.stem}_time.txt")
-        replay = Replay(result_files.Files(results, times if times.is_file() else None, None),
-                        tracker_name)
     try:
-        if results is None:
-            t = tracker.make(tracker_name, **(params or {}))
-        else:
-            t = replay
+        t = tracker.make(tracker_name, **(params or {})) if results is None else \
+            Replay(_result_files(results), tracker_name)
         src = open_source(video)
     except (SourceError, ValueError) as exc:
         raise HandsimError(str(exc)) from None
@@ -122,6 +117,12 @@ def _start_box(box: np.ndarray, w: int, h: int, truth_path: Path, k: int) -> tup
     return xi, yi, int(np.floor(x1)) - xi, int(np.floor(y1)) - yi
 
 
+def _result_files(results: Path) -> result_files.Files:
+    """A clip's result file and, beside it as ``NAME_time.txt``, its times (no VOT run)."""
+    times = results.with_name(f"{results.stem}_time.txt")
+    return result_files.Files(results, times if times.is_file() else None, None)
+
+
 def _restart_box(truth, k: int, size: tuple[int, int]) -> tuple[int, ...] | None:
     """The box a re-initialisation at frame ``k`` starts from: the true box clipped to the
     frame, where the target is fully visible and large enough; else None."""
@@ -179,8 +180,8 @@ def _run(src, named, truth, masks, start, box, video, truth_path, masks_path, cr
             c = truth.centroid[k]
             answer_boxes[k] = box
             if again is not None:
-                protocol = resets.ResetRun(len(truth), again, lambda fn, *a:
-                                           check_result(name, fn(*a)), src.size)
+                protocol = resets.ResetRun(len(truth), again, src.size,
+                                           lambda r: check_result(name, r), second_failure(name))
                 protocol.start(k)
         else:
             c0 = time.perf_counter()
@@ -189,11 +190,9 @@ def _run(src, named, truth, masks, start, box, video, truth_path, masks_path, cr
             c = np.array(r.centroid)
             answer_boxes[k] = r.box
             if protocol is not None:
-                own = overlap.scored_boxes(c[None], answer_boxes[k:k + 1],
-                                           np.array([not r.lost]))[0]
                 restart = _restart_box(truth, k, src.size)
-                protocol.step(k, frame, own, truth_boxes[k], bool(judged[k]),
-                              restart is not None, restart)
+                protocol.step(k, frame, overlap.scored_box(c, r.box, r.lost), truth_boxes[k],
+                              bool(judged[k]), restart is not None, restart)
         centroids.append(tuple(c))
         lost.append(bool(r.lost) and k > start)
         on.append(k == start or _on_target(c, k, truth, masks, criterion))
@@ -213,9 +212,11 @@ def _run(src, named, truth, masks, start, box, video, truth_path, masks_path, cr
     run.update(score.overlap_figures(c, answer_boxes[:n], answered, truth_boxes[:n],
                                      judged[:n], start, src.size))
     if protocol is not None:
-        log = protocol.log
+        log = protocol.finish(score.fully_visible(truth.visible), judged)
         run.update(resets.figures(log.codes[:n], log.boxes[:n], truth_boxes[:n], judged[:n],
                                   src.size))
+        if protocol.why:
+            run["vot_failed"] = protocol.why
     return run, n
 
 

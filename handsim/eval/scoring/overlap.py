@@ -33,6 +33,13 @@ def scored_boxes(centroids: np.ndarray, boxes: np.ndarray, answers: np.ndarray) 
     return out
 
 
+def scored_box(centroid, box, lost: bool) -> np.ndarray:
+    """(4,) :func:`scored_boxes` of one answer (NaN when lost or without a finite centroid)."""
+    c = np.asarray(centroid, float)
+    answered = not lost and bool(np.isfinite(c).all())
+    return scored_boxes(c[None], np.asarray(box, float)[None], np.array([answered]))[0]
+
+
 def bounded(boxes: np.ndarray, frame_size: tuple[int, int]) -> np.ndarray:
     """(N, 4) boxes brought into the (width, height) frame as GOT-10k's ``rect_iou`` bounds
     them: x, y clipped to [0, W], [0, H]; w, h to [0, W - x], [0, H - y]."""

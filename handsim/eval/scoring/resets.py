@@ -105,20 +105,33 @@ def pooled(runs) -> dict:
 class ResetRun:
     """The protocol run beside a tracker's own: it follows the tracker's answers until their
     first failure, then drives a second instance (``make()``, made then), re-initialised on
-    the true box after each failure. ``call(fn, *args)`` calls a method of that instance and
-    returns its :class:`tracker.TrackResult`, or None if the instance has failed (a user's
-    tracker that raised): from that frame (``gone_at``) the protocol scores it as a tracker that
-    never answers, and the tracker's own run goes on."""
+    the true box after each failure. ``check(result)`` checks each of its answers (raising if
+    out of protocol). ``fails(exc, k)``, for a user's tracker, turns an exception of the second
+    instance at frame ``k`` into the line saying why (``why``): from that frame (``gone_at``)
+    the protocol scores it as a tracker that never answers, and the tracker's own run goes
+    on. Without ``fails`` (a built-in tracker: a bug) the exception propagates."""
 
-    def __init__(self, n: int, make, call, frame_size: tuple[int, int]) -> None:
+    def __init__(self, n: int, make, frame_size: tuple[int, int], check=lambda r: r,
+                 fails=None) -> None:
         self.log = ResetLog(n)
-        self.make, self.call, self.frame_size = make, call, frame_size
+        self.make, self.check, self.fails, self.frame_size = make, check, fails, frame_size
         self.tracker = None
         self.follows = True  # the tracker's own answers are this run's until a failure
         self.gone_at: int | None = None
+        self.why: str | None = None
 
     def start(self, k: int) -> None:
         self.log.init(k)
+
+    def _call(self, k: int, fn):
+        """``fn()``, or None with the instance gone if a user's tracker raised in it."""
+        try:
+            return fn()
+        except Exception as exc:
+            if self.fails is None:
+                raise
+            self.gone_at, self.why = k, self.fails(exc, k)
+            return None
 
     def step(self, k: int, frame, own_box: np.ndarray, truth_box: np.ndarray, judged: bool,
              fully_visible: bool, start_box) -> None:
@@ -132,21 +145,17 @@ class ResetRun:
             self.follows = not log.failed
         elif log.due(k, fully_visible):
             if self.tracker is None:
-                self.tracker = self.make()
-            if self.tracker is None or self.call(self.tracker.init, frame, start_box) is None:
-                self.gone_at = k
-            else:
+                self.tracker = self._call(k, self.make)
+            if self.tracker is not None and \
+                    self._call(k, lambda: self.check(self.tracker.init(frame, start_box))):
                 log.init(k)
         elif log.failed:
             log.skip(k)
         else:
-            r = self.call(self.tracker.update, frame)
-            if r is None:
-                self.gone_at = k
-                return
-            box = overlap.scored_boxes(np.array([r.centroid], float), np.array([r.box], float),
-                                       np.array([not r.lost]))[0]
-            log.track(k, box, truth_box, judged, self.frame_size)
+            r = self._call(k, lambda: self.check(self.tracker.update(frame)))
+            if r is not None:
+                log.track(k, overlap.scored_box(r.centroid, r.box, r.lost), truth_box, judged,
+                          self.frame_size)
 
     def finish(self, fully: np.ndarray, judged: np.ndarray) -> ResetLog:
         """The log, the frames from a failed instance's ``gone_at`` scored as never answered

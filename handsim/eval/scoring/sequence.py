@@ -84,6 +84,15 @@ def failure(name: str, exc: BaseException) -> str:
         f"tracker {name}: {type(exc).__name__}: {text}"
 
 
+def second_failure(name: str):
+    """``fails(exc, k)`` for VOT's protocol (:class:`~handsim.eval.scoring.resets.ResetRun`):
+    the line saying how a user's second instance failed at frame ``k``; None for a built-in
+    tracker, whose exception is a bug."""
+    if not is_user(name):
+        return None
+    return lambda exc, k: f"{failure(name, exc)} (its second instance, at frame {k})"
+
+
 def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] | None = None,
                  seed: int | None = None, criterion: str = DEFAULT_CRITERION,
                  observer: Observer | None = None, watch=None,
@@ -143,29 +152,12 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
     def guard(name: str, k: int, call, *args):
         return _guard(made, failed, name, k, call, *args, strict=name in replays)
 
-    # A user's second instance (VOT's protocol) that fails ends the protocol only: its frames
-    # from there score as never answered, with the line saying why; the run itself goes on.
-    vot_failed: dict[str, str] = {}
-
-    def protocol_call(name: str):
-        def call(fn, *args):
-            try:
-                return check_result(name, fn(*args))
-            except Exception as exc:
-                if not is_user(name):
-                    raise
-                vot_failed[name] = f"{failure(name, exc)} (its second instance, at frame {now[0]})"
-                return None
-        return call
-
-    def remake(name: str):
-        try:
-            return build(name)
-        except Exception as exc:
-            if not is_user(name):
-                raise
-            vot_failed[name] = f"{failure(name, exc)} (its second instance, at frame {now[0]})"
-            return None
+    def second(name: str) -> dict:
+        """How VOT's protocol makes and checks ``name``'s second instance: a user's that
+        fails ends the protocol only (its frames from there score as never answered, the
+        line saying why in ``vot_failed``); the run itself goes on."""
+        return {"make": lambda: build(name), "check": lambda r: check_result(name, r),
+                "fails": second_failure(name)}
 
     truth = np.full((n, 2), np.nan)
     visible, over_face, speed, light = (np.zeros(n) for _ in range(4))
@@ -178,9 +170,7 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
     start = None
     action = np.zeros(2, np.float32)
     obs, info = env.reset(seed=seed)
-    now = [0]  # the frame being tracked, for the reset protocol's calls
     for k in range(n):
-        now[0] = k
         if k:
             obs, _, _, _, info = env.step(action)
         frame_size = (obs.shape[1], obs.shape[0])
@@ -208,8 +198,7 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
                             observer.output(name, k, r)
                         out[name].begin(k, truth[k], boxes[k])
                         if vot and name not in replays:
-                            out[name].protocol(n, lambda name=name: remake(name),
-                                               protocol_call(name), frame_size, k)
+                            out[name].protocol(n, k, frame_size, **second(name))
             continue
         judged = bool(visible[k] > 0 and np.isfinite(truth[k]).all())
         for name, t in list(made.items()):
@@ -252,8 +241,8 @@ def run_sequence(scenario, trackers: Sequence[str], params: Mapping[str, dict] |
                "criteria": {c: {k: by[c][k] for k in keys if k in by[c]} for c in CRITERIA}}
         if name in failed:
             run["failed"] = failed[name][1]
-        elif name in vot_failed:
-            run["vot_failed"] = vot_failed[name]
+        elif o.reset is not None and o.reset.why:
+            run["vot_failed"] = o.reset.why
         runs.append(run)
         if traces is not None:
             o.start, o.reset_codes = start, log

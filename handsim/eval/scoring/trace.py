@@ -37,9 +37,10 @@ class Trace:
         for c in CRITERIA:
             self.on[c][k] = True
 
-    def protocol(self, n: int, make, call, frame_size: tuple[int, int], k: int) -> None:
-        """Run VOT's reset protocol beside this run from its start frame ``k``."""
-        self.reset = resets.ResetRun(n, make, call, frame_size)
+    def protocol(self, n: int, k: int, frame_size: tuple[int, int], make, **checks) -> None:
+        """Run VOT's reset protocol beside this run from its start frame ``k``
+        (:class:`~handsim.eval.scoring.resets.ResetRun`: ``make``, ``check``, ``fails``)."""
+        self.reset = resets.ResetRun(n, make, frame_size, **checks)
         self.reset.start(k)
 
     def answer(self, k: int, result, seconds: float) -> None:
@@ -49,9 +50,8 @@ class Trace:
         self.seconds += seconds
 
     def scored(self, k: int) -> np.ndarray:
-        """(4,) the box frame ``k`` is judged by (:func:`overlap.scored_boxes`), NaN if none."""
-        answered = not self.lost[k] and bool(np.isfinite(self.c[k]).all())
-        return overlap.scored_boxes(self.c[k:k + 1], self.box[k:k + 1], np.array([answered]))[0]
+        """(4,) the box frame ``k`` is judged by (:func:`overlap.scored_box`), NaN if none."""
+        return overlap.scored_box(self.c[k], self.box[k], self.lost[k])
 
     def scored_all(self) -> np.ndarray:
         """(N, 4) :meth:`scored` of every frame."""

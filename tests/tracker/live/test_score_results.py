@@ -64,3 +64,14 @@ def test_a_file_that_does_not_fit_the_clip_gets_one_line(rendered, tmp_path, cap
     code, _, err = _score(capsys, "--video", str(rendered / "frames"), "--truth",
                           str(rendered / "a.csv"), "--results", str(path), "--tracker", "fof")
     assert code == 2 and "leave out --tracker" in err
+
+
+def test_a_second_instance_that_cannot_be_made_ends_the_protocol_only(rendered, capsys,
+                                                                       monkeypatch):
+    import user_trackers
+
+    monkeypatch.setattr(user_trackers.OnlyOnce, "made", 0)
+    code, run, _ = _score(capsys, "--video", str(rendered / "frames"), "--truth",
+                          str(rendered / "a.csv"), "--tracker", "user_trackers:OnlyOnce")
+    assert code == 0 and "only one instance" in run["vot_failed"]
+    assert run["vot_failures"] >= 2 and run["tracked_frames"] >= 1

@@ -38,7 +38,7 @@ def _protocol(n, own, second, judged=None, visible=None):
     """Run the protocol over ``n`` frames from 0: the tracker's own boxes ``own``."""
     judged = np.ones(n, bool) if judged is None else judged
     visible = np.ones(n) if visible is None else visible
-    run = resets.ResetRun(n, lambda: second, lambda fn, *a: fn(*a), FRAME)
+    run = resets.ResetRun(n, lambda: second, FRAME)
     run.start(0)
     for k in range(1, n):
         run.step(k, k, own[k], HAND, bool(judged[k]), visible[k] >= 1, tuple(HAND))
