@@ -10,7 +10,11 @@ every frame is a frame of real tracking work. The floor, measured in the same ru
 ``cv2.calcOpticalFlowPyrLK`` call per frame for 50 points with HandVu's settings on the full
 grey frames (conversion not counted). With ``--json``
 the last line is ``{"ms_per_frame": {...}, "lk_floor_ms": ..., "x_htfoa": {...}}`` (each
-tracker's time over HTFOA's, median of the per-run ratios, when HTFOA runs).
+tracker's time over HTFOA's, median of the per-run ratios, when HTFOA runs), plus
+``"summed_ms"`` (the trackers' ms per frame added up) and ``"first_update_s_cold"`` /
+``"first_update_s_warm"``: a fresh process's ``import tracker``, then every tracker's ``init``
+and first ``update`` on a small frame, with an empty and with a filled compile cache (the
+compiled kernels' cost at start, :mod:`fresh_process`).
 """
 
 from __future__ import annotations
@@ -22,6 +26,7 @@ import time
 
 import cv2
 import numpy as np
+from fresh_process import first_call_seconds
 
 import tracker
 from handsim.env import HandTrackingEnv
@@ -79,6 +84,20 @@ def per_run_ratio(runs: list[dict[str, float]], a: str, b: str) -> float | None:
     return statistics.median(r[a] / r[b] for r in runs)
 
 
+def first_updates(names: list[str]) -> tuple[float, float]:
+    """(cold, warm) seconds of a fresh process's first init and update of each tracker."""
+    return first_call_seconds(f"""
+import numpy as np
+import tracker
+frame = np.zeros((120, 160, 3), np.uint8)
+frame[40:80, 60:100] = (200, 140, 110)
+for name in {names!r}:
+    t = tracker.make(name)
+    t.init(frame, (60, 40, 40, 40))
+    t.update(frame)
+""")
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--json", action="store_true")
@@ -109,11 +128,18 @@ def main() -> None:
     fof = per_run_ratio(runs, "htfoa", "fof")
     if fof is not None:
         print(f"HTFOA / FoF = {fof:.2f} (median of the per-run ratios)")
+    summed = sum(med.values())
+    cold, warm = first_updates(names)
+    print(f"summed    {summed:6.2f} ms/frame  (the {len(names)} trackers' medians added up)")
+    print(f"first init and update in a fresh process: {cold:.2f} s with an empty compile "
+          f"cache, {warm:.2f} s with a filled one")
     if a.json:
         print(json.dumps({"ms_per_frame": {n: round(v, 3) for n, v in med.items()},
                           "lk_floor_ms": round(lk, 3),
                           "x_htfoa": {n: round(r, 3) for n, r in to_htfoa.items()
-                                      if r is not None}}))
+                                      if r is not None},
+                          "summed_ms": round(summed, 3), "first_update_s_cold": round(cold, 2),
+                          "first_update_s_warm": round(warm, 2)}))
 
 
 if __name__ == "__main__":

@@ -138,6 +138,19 @@ class HueSatModel:
         valid = cv2.inRange(hsv, (0, HS_MIN_SAT, HS_MIN_VAL), (180, 255, 255))
         return cv2.bitwise_and(bp, valid)
 
+    def table(self) -> np.ndarray:
+        """(256, 256) uint8: :meth:`backproject`'s value for each (hue, saturation) byte pair
+        of a pixel whose value is at least ``HS_MIN_VAL`` (OpenCV's uniform bins: bin
+        floor(v x bins / range), a value past the range in none; the bin's count rounded)."""
+        out = np.zeros((256, 256), np.uint8)
+        hue = np.floor(np.arange(256) * (HS_BINS[0] / 180)).astype(np.intp)
+        sat = np.floor(np.arange(256) * (HS_BINS[1] / 256)).astype(np.intp)
+        counts = np.clip(np.rint(self.hist), 0, 255).astype(np.uint8)
+        has_hue = hue < HS_BINS[0]
+        out[has_hue] = counts[hue[has_hue]][:, sat]
+        out[:, :HS_MIN_SAT] = 0
+        return out
+
     def prob_at(self, frame: np.ndarray, points: np.ndarray) -> np.ndarray:
         """(N,) likelihood in [0, 1] of the pixels at (N, 2) positions (x, y), clipped to the
         frame: the back-projection of those pixels only."""

@@ -133,8 +133,15 @@ def mean_shift(L: np.ndarray, centres: np.ndarray, size: np.ndarray, iterations:
     Returns the new centres and each window's mean of L after the last step. ``integrals``:
     L's :func:`moment_integrals`, if the caller has them already.
     """
-    h, w = L.shape
-    s = moment_integrals(L) if integrals is None else integrals
+    return shift_on(moment_integrals(L) if integrals is None else integrals, centres, size,
+                    iterations)
+
+
+def shift_on(integrals: np.ndarray, centres: np.ndarray, size: np.ndarray, iterations: int
+             ) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`mean_shift` on a map known by its :func:`moment_integrals` (h+1, w+1, 3) alone."""
+    s = integrals
+    h, w = s.shape[0] - 1, s.shape[1] - 1
     c = centres.astype(np.float64).copy()
     half = size / 2.0
     for _ in range(iterations):

@@ -16,7 +16,9 @@ choice is a parameter:
   (dilated), as Shan et al. combine colour with a motion cue.
 * Mean shift: ``mean_shift_iterations`` steps per particle toward the centroid of L in its
   window, all particles at once: integral images of L, xL and yL make each window sum four
-  look-ups, so a step is O(1) per particle.
+  look-ups, so a step is O(1) per particle. L and its integrals come from one compiled pass
+  over the region (:mod:`tracker.kernels.skin_motion`), bit for bit what the chain of OpenCV
+  calls it replaces gives.
 * Weight: exp(-``likelihood_sharpness`` x (1 - rho)), rho the mean of L in the particle's window
   after mean shift. Estimate: the weighted mean of the particles. Systematic resampling every
   frame. The particle's velocity becomes its displacement over the frame, mean shift included.
@@ -30,10 +32,10 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from tracker import colour, likelihood, particles
+from tracker import colour, kernels, particles
 from tracker import shared_fields as sf
 from tracker.api import Tracker, TrackResult
-from tracker.likelihood import mean_shift
+from tracker.likelihood import MOTION_DILATE, shift_on
 from tracker.params import check, rng_field
 
 
@@ -73,6 +75,7 @@ class MSEPF(Tracker):
         self.base = np.array([w, h], np.float64)
         self.spread = (w + h) / 2
         self.model = colour.learn_hue_sat(frame, box)
+        self.table = kernels.load("skin_motion").skin_table(self.model)
         n = p.n_particles
         self.pos = np.tile([x + w / 2, y + h / 2], (n, 1)).astype(np.float64)
         self.vel = np.zeros((n, 2))
@@ -98,10 +101,10 @@ class MSEPF(Tracker):
         x0, y0 = np.maximum(np.floor(self.pos.min(0) - margin), 0).astype(int)
         x1, y1 = np.minimum(np.ceil(self.pos.max(0) + margin), (W, H)).astype(int)
         gray = cv2.cvtColor(frame, cv2.COLOR_RGB2GRAY)
-        L = self._likelihood(frame[y0:y1, x0:x1], gray[y0:y1, x0:x1],
-                             self.prev_gray[y0:y1, x0:x1])
+        integrals = self._integrals(frame[y0:y1, x0:x1], gray[y0:y1, x0:x1],
+                                    self.prev_gray[y0:y1, x0:x1])
         self.prev_gray = gray
-        local, rho = mean_shift(L, self.pos - (x0, y0), size, p.mean_shift_iterations)
+        local, rho = shift_on(integrals, self.pos - (x0, y0), size, p.mean_shift_iterations)
         self.pos = local + (x0, y0)
         self.vel = self.pos - before
         weights = particles.weights(rho, p.likelihood_sharpness)
@@ -112,10 +115,12 @@ class MSEPF(Tracker):
         self.pos, self.vel, self.logs = self.pos[keep], self.vel[keep], self.logs[keep]
         return self._result(lost)
 
-    def _likelihood(self, rgb: np.ndarray, gray: np.ndarray, prev: np.ndarray) -> np.ndarray:
-        skin = self.model.backproject(np.ascontiguousarray(rgb)).astype(np.float32) / 255.0
-        return likelihood.skin_motion(skin, gray, prev, self.p.motion_threshold,
-                                      self.p.motion_floor)
+    def _integrals(self, rgb: np.ndarray, gray: np.ndarray, prev: np.ndarray) -> np.ndarray:
+        """The moment integrals of L (:func:`tracker.likelihood.skin_motion`) on a region."""
+        hsv = cv2.cvtColor(np.ascontiguousarray(rgb), cv2.COLOR_RGB2HSV)
+        return kernels.load("skin_motion").moments(
+            hsv, gray, prev, self.table, self.p.motion_threshold, self.p.motion_floor,
+            len(MOTION_DILATE) // 2)
 
     def _result(self, lost: bool) -> TrackResult:
         c = self.estimate
