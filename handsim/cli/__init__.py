@@ -26,6 +26,7 @@ import sys
 from handsim.cli import args, clips, datasets, live, runs, twin, validate
 from handsim.cli.args import EXIT_BROKEN_PIPE, EXIT_INTERRUPTED, EXIT_USER_ERROR
 from handsim.errors import HandsimError
+from tracker.kernels import KernelsUnavailable
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -65,7 +66,7 @@ def main(argv: list[str] | None = None) -> int:
         code = parsed.func(parsed)
         sys.stdout.flush()  # a full disk under stdout is said here, not by the exit's flush
         return code
-    except HandsimError as exc:
+    except (HandsimError, KernelsUnavailable) as exc:  # numba missing: what to install
         print(f"handtrack: error: {exc}", file=sys.stderr)
         return EXIT_USER_ERROR
     except KeyboardInterrupt:

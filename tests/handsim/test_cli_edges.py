@@ -78,6 +78,13 @@ def test_a_tracker_refusing_the_clip_is_named_in_scores_one_line(clips, capsys):
     assert f"tracker {__name__}:RefusesFrames: ValueError: needs a grey frame" in err[0]
 
 
+def test_a_tracker_without_numba_says_what_to_install_in_one_line(clips, capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "numba", None)  # import numba raises ImportError
+    assert main(_score(clips, "--tracker", "msepf")) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "pip install 'numba>=0.60'" in err[0]
+
+
 @pytest.mark.parametrize("other, says", [
     ("longer", r"holds 20 masks but --truth .*c\.csv has 12 frames"),
     ("twin", r"twin\.npz do not belong to the clip of --truth .*c\.csv: frame 0"),
