@@ -16,10 +16,11 @@ and gives the ratio of the two (a twin's speed against the quick suite's, in one
 The same scene with the user's other hand raised all the clip (``scene.other_hand = "moving"``,
 ``other_motion.in_view = 1``; a scenario that has the other hand runs it as it is, and without
 it for the one-hand figure), also in turn, gives the two-hand figure and its ratio to one hand.
-With ``--json`` the last line is
+A fresh process's first ``reset()`` of the scenario, imports included, is timed with an empty
+and with a filled compile cache (:mod:`fresh_process`). With ``--json`` the last line is
 ``{"steps_per_s": ..., "steps_per_s_2proc": ..., "steps_per_s_2indep": ...,
 "steps_per_s_no_hand": ..., "steps_per_s_two_hands": ..., "two_hands_ratio": ...,
-"against": ..., "ratio": ...}``.
+"first_reset_s_cold": ..., "first_reset_s_warm": ..., "against": ..., "ratio": ...}``.
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ import time
 import cv2
 import gymnasium as gym
 import numpy as np
+from fresh_process import first_call_seconds
 
 import handsim  # noqa: F401  (registers the env)
 from handsim.cli import args
@@ -104,6 +106,16 @@ def independent(scenario, steps: int, n: int = 2) -> float:
     return total
 
 
+def first_resets(name: str) -> tuple[float, float]:
+    """(cold, warm) seconds of a fresh process's imports and first ``reset()`` of ``name``."""
+    return first_call_seconds(f"""
+import gymnasium as gym
+import handsim
+env = gym.make("handsim/HandTracking-v1", scenario={name!r})
+env.reset(seed=0)
+""")
+
+
 def main() -> None:
     p = args.Parser(prog="sim_speed.py", description=__doc__.splitlines()[0])
     p.add_argument("--json", action="store_true")
@@ -148,6 +160,10 @@ def main() -> None:
     figures = {"steps_per_s": round(r1, 1), "steps_per_s_2proc": round(r2, 1),
                "steps_per_s_2indep": round(r3, 1), "steps_per_s_no_hand": round(r0, 1),
                "steps_per_s_two_hands": round(rt, 1), "two_hands_ratio": round(two_ratio, 3)}
+    cold, warm = first_resets(a.scenario)
+    print(f"first reset in a fresh process: {cold:.2f} s with an empty compile cache, "
+          f"{warm:.2f} s with a filled one (imports included)")
+    figures.update(first_reset_s_cold=round(cold, 2), first_reset_s_warm=round(warm, 2))
     if against:
         ra = statistics.median(against)
         ratio = statistics.median(x / y for x, y in zip(one, against, strict=True))
