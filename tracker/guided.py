@@ -128,7 +128,7 @@ class Guided(Recovery, Tracker):
         L, skin, moving, origin = self._map(frame, prev, predicted)
         integrals = likelihood.moment_integrals(L)
         integral = integrals[..., 0]
-        pf_centre = self._particles(L, origin, integrals)
+        pf_centre = self._particles(origin, integrals)
         pts, ok = self._klt(prev, predicted)
         fl = self._flock_estimate(pts, ok, integral, origin, predicted)
         # Both candidates judged alike: the mean L of a box-sized window at each.
@@ -233,18 +233,17 @@ class Guided(Recovery, Tracker):
     def _to_map(self, xy: np.ndarray, origin: np.ndarray) -> np.ndarray:
         return (np.asarray(xy, np.float64).reshape(-1, 2) - origin) / self.scale
 
-    def _particles(self, L: np.ndarray, origin: np.ndarray, integrals: np.ndarray
-                   ) -> np.ndarray:
-        """One MSEPF step on the map: drift, mean shift, weights, resampling. Returns the
-        weighted mean [frame px]."""
+    def _particles(self, origin: np.ndarray, integrals: np.ndarray) -> np.ndarray:
+        """One MSEPF step on the map known by its moment ``integrals``: drift, mean shift,
+        weights, resampling. Returns the weighted mean [frame px]."""
         p, s = self.p, self.scale
         before = self.pos.copy()
         self.pos, self.pvel = particles.drift(self.pos, self.pvel, p.position_noise * self.span,
                                               p.velocity_noise * self.span, p.velocity_damping,
                                               self.rng)
         window = np.tile(self.size / s, (len(self.pos), 1))
-        local, rho = likelihood.mean_shift(L, self._to_map(self.pos, origin), window,
-                                           p.mean_shift_iterations, integrals)
+        local, rho = likelihood.shift_on(integrals, self._to_map(self.pos, origin), window,
+                                         p.mean_shift_iterations)
         self.pos = local * s + origin
         self.pvel = self.pos - before
         w = particles.weights(rho, p.likelihood_sharpness)

@@ -126,15 +126,14 @@ def moment_integrals(L: np.ndarray) -> np.ndarray:
     return cv2.integral(cv2.merge([L, L * xx, L * yy]), sdepth=cv2.CV_64F)
 
 
-def mean_shift(L: np.ndarray, centres: np.ndarray, size: np.ndarray, iterations: int,
-               integrals: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+def mean_shift(L: np.ndarray, centres: np.ndarray, size: np.ndarray, iterations: int
+               ) -> tuple[np.ndarray, np.ndarray]:
     """Move (P, 2) window centres toward the centroid of L in (P, 2) windows; O(1) per step.
 
-    Returns the new centres and each window's mean of L after the last step. ``integrals``:
-    L's :func:`moment_integrals`, if the caller has them already.
+    Returns the new centres and each window's mean of L after the last step. A caller that has
+    L's :func:`moment_integrals` already calls :func:`shift_on`.
     """
-    return shift_on(moment_integrals(L) if integrals is None else integrals, centres, size,
-                    iterations)
+    return shift_on(moment_integrals(L), centres, size, iterations)
 
 
 def shift_on(integrals: np.ndarray, centres: np.ndarray, size: np.ndarray, iterations: int
