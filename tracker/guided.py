@@ -52,7 +52,7 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from tracker import colour, face, flock, klt, likelihood, particles, subflock
+from tracker import colour, face, flock, kernels, klt, likelihood, particles, subflock
 from tracker.api import Tracker, TrackResult, box_around
 from tracker.guided_params import GuidedParams
 from tracker.recovery import Recovery
@@ -72,6 +72,7 @@ class Guided(Recovery, Tracker):
 
     # -- start -----------------------------------------------------------------------------
     def _init(self, frame: np.ndarray, box) -> TrackResult:
+        kernels.load("mean_shift")  # where numba is missing, init says what to install
         p = self.p
         self.rng = np.random.default_rng(p.seed)
         x, y, w, h = box

@@ -11,6 +11,8 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
+from tracker import kernels
+
 #: MSEPF's spread of motion, a 5 x 5 square (its map is the frame: 2 px either way): a moving
 #: hand's inside differs from the last frame only near its edges and texture; the dilation
 #: spreads that over the hand. The guided flock sets its own in frame px (:func:`spread_kernel`).
@@ -138,18 +140,9 @@ def mean_shift(L: np.ndarray, centres: np.ndarray, size: np.ndarray, iterations:
 
 def shift_on(integrals: np.ndarray, centres: np.ndarray, size: np.ndarray, iterations: int
              ) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`mean_shift` on a map known by its :func:`moment_integrals` (h+1, w+1, 3) alone."""
-    s = integrals
-    h, w = s.shape[0] - 1, s.shape[1] - 1
-    c = centres.astype(np.float64).copy()
-    half = size / 2.0
-    for _ in range(iterations):
-        sums = window_sums(s, *window_corners(c, half, w, h))  # (P, 3): mass, x and y moments
-        has = sums[:, 0] > 1e-9
-        c[has] = sums[has, 1:] / sums[has, :1] + 0.5
-    x0, y0, x1, y1 = window_corners(c, half, w, h)
-    area = np.maximum((x1 - x0) * (y1 - y0), 1)
-    return c, window_sums(s[..., 0], x0, y0, x1, y1) / area
+    """:func:`mean_shift` on a map known by its :func:`moment_integrals` (h+1, w+1, 3) alone,
+    compiled (:mod:`tracker.kernels.mean_shift`)."""
+    return kernels.load("mean_shift").shift(integrals, centres, size, iterations)
 
 
 def window_centroid(L: np.ndarray, centre: np.ndarray, size: np.ndarray) -> np.ndarray:

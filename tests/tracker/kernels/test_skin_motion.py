@@ -69,9 +69,10 @@ def test_the_table_is_the_back_projection_of_every_hue_and_saturation():
         assert np.array_equal(np.where(hsv[..., 2] >= colour.HS_MIN_VAL, model.table(), 0), want)
 
 
-def test_msepf_runs_without_numba_until_init_which_says_what_to_install(monkeypatch):
+@pytest.mark.parametrize("name", ["msepf", "guided"])
+def test_a_tracker_runs_without_numba_until_init_which_says_what_to_install(name, monkeypatch):
     monkeypatch.setitem(sys.modules, "numba", None)  # import numba raises ImportError
-    t = tracker.make("msepf")  # importing and making trackers needs no numba
+    t = tracker.make(name)  # importing and making trackers needs no numba
     frame = np.zeros((64, 64, 3), np.uint8)
     with pytest.raises(kernels.KernelsUnavailable) as err:
         t.init(frame, (10, 10, 20, 20))
